@@ -193,6 +193,7 @@ stages:
       - pipeline/gsa.py
       - pipeline/cells.py
       - pipeline/cache.py
+      - pipeline/study.py
       - outputs/sled_inputs.json       # the sled model's code and config (stage sled_inputs)
       - conf/space
       - conf/ratings

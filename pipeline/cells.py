@@ -1,7 +1,9 @@
-"""The matrix machinery the stages share (pipeline.matrix, pipeline.identify, pipeline.sensitivity): cells of a
-design, one Hydra multirun of pipeline.simulate over any set of cells (the cells sweeper,
-hydra_plugins/cells_sweeper) through the configured launcher with its progress, reading the job directories back,
-and composing a cell once (the composition index) to look it up in the result cache (pipeline/cache.py).
+"""The matrix machinery the stages share (pipeline.matrix, pipeline.identify, pipeline.trends,
+pipeline.sensitivity): cells of a design, one Hydra multirun of pipeline.simulate over any set of cells (the
+cells sweeper, hydra_plugins/cells_sweeper) through the configured launcher with its progress, reading the job
+directories back, and composing a cell once (the composition index) to look it up in the result cache
+(pipeline/cache.py); and the study's cells at points of a box of bounded config parameters (Space, Evaluator),
+which the identification and the trends' robustness run.
 
 A stage imports this module, not another stage's: before, identify and sensitivity imported these from
 pipeline.matrix (which still re-exports them).
@@ -18,10 +20,14 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
+import pandas as pd
 import yaml
 from hydra import compose
 from omegaconf import DictConfig
 
+from models.indicators import STUDY_KEYS as CRITERIA
+from pipeline import study
 from pipeline.cli import fail
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -201,3 +207,108 @@ def from_cache(all_cells, fixed, index) -> tuple[dict, list]:
             results[tuple(c.values())] = payload["indicators"]
             rec["indicators"], rec["entry"] = payload["indicators"], payload["entry"]
     return results, missing
+
+
+# ----------------------------------------------------------------------------- parameters
+class Space:
+    """Bounded config parameters (conf/identify.yaml `parameters`: each sets one value at its `keys`) as a unit
+    box: x in [0, 1]^d <-> values, log-scaled where the parameter says so (pipeline.gsa.Space is the linear box
+    of the sensitivity stage)."""
+
+    def __init__(self, params: dict):
+        self.names = list(params)
+        self.keys = [list(p["keys"]) for p in params.values()]
+        self.lo = np.array([float(p["bounds"][0]) for p in params.values()])
+        self.hi = np.array([float(p["bounds"][1]) for p in params.values()])
+        self.log = np.array([bool(p.get("log", False)) for p in params.values()])
+        self.units = [str(p.get("unit", "")) for p in params.values()]
+
+    def values(self, x) -> np.ndarray:
+        x = np.clip(np.asarray(x, float), 0.0, 1.0)
+        lin = self.lo + x * (self.hi - self.lo)
+        with np.errstate(divide="ignore", invalid="ignore"):  # log only where the parameter is log-scaled
+            lg = np.exp(np.log(self.lo) + x * (np.log(self.hi) - np.log(self.lo)))
+        return np.where(self.log, lg, lin)
+
+    def unit(self, v) -> np.ndarray:
+        v = np.asarray(v, float)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            lg = (np.log(v) - np.log(self.lo)) / (np.log(self.hi) - np.log(self.lo))
+        return np.clip(np.where(self.log, lg, (v - self.lo) / (self.hi - self.lo)), 0.0, 1.0)
+
+    def overrides(self, v) -> list[str]:
+        return [f"{k}={float(val):.6g}" for keys, val in zip(self.keys, v) for k in keys]
+
+
+# ----------------------------------------------------------------------------- cells at parameter points
+class Evaluator:
+    """Runs cells at parameter values through the result cache and the matrix's launcher (pipeline.identify,
+    pipeline.trends), on the config without the identified values (`identified=none`): a point's values are
+    all its parameters have."""
+
+    def __init__(self, space: Space, fixed: list, launcher: str, n_jobs, out: Path, label: str = "identify"):
+        self.space, self.fixed, self.launcher, self.n_jobs, self.label = space, fixed, launcher, n_jobs, label
+        self.work = out.parent / f".{out.name}.runs"
+        self.index: dict = {}
+        self.n_sweeps = 0
+
+    def run(self, points: list[np.ndarray], cells: tuple) -> list[pd.DataFrame | None]:
+        """The matrix table (test, factors, criteria) of `cells` at each parameter vector; None where a cell
+        failed. The cells the cache does not hold, of every point, run as one sweep."""
+        base = self.fixed + ["identified=none"]
+        todo, per_point = [], []
+        for v in points:
+            params = dict(o.split("=", 1) for o in self.space.overrides(v))
+            cl = [study.CELLS[t - 1] for t in cells]
+            res, missing = from_cache(cl, base + [f"{k}={x}" for k, x in params.items()], self.index)
+            per_point.append((params, cl, res))
+            todo += [dict(c, **params) for c in missing]
+        got = {}
+        if todo:
+            sweep = self.work / f"sweep{self.n_sweeps}" / "0"
+            self.n_sweeps += 1
+            run_cells(todo, base, self.launcher, self.n_jobs, False, sweep, Progress(len(todo), self.label))
+            names = list(study.FACTORS) + list(per_point[0][0])
+            got, _ = gather(sweep, {k: None for k in names})
+        out = []
+        for params, cl, res in per_point:
+            rows = []
+            for t, c in zip(cells, cl):
+                ind = res.get(tuple(c.values())) or got.get(tuple(c.values()) + tuple(params.values()))
+                if ind is None:
+                    rows = None
+                    break
+                rows.append({"test": t, **c, **{k: ind[k] for k in CRITERIA}})
+            out.append(pd.DataFrame(rows) if rows else None)
+        return out
+
+
+
+
+def check_parameters(params, base, stated: tuple, why: str) -> None:
+    """The precheck of a stage's `parameters`: each with keys the config `base` knows, holding numbers, none of
+    them under a `stated` prefix (the study's stated values ...; `why` says why and what is accepted), and
+    bounds [low, high] with low < high (low > 0 when log-scaled)."""
+    import math
+
+    from omegaconf import OmegaConf
+
+    from pipeline.cli import Refusal, closed_key
+
+    for name, p in params.items():
+        if not p.get("keys"):
+            raise Refusal(f"parameters.{name}.keys: empty; give the config keys the parameter sets")
+        b = list(p.get("bounds") or [])
+        if len(b) != 2 or not all(isinstance(v, (int, float)) and math.isfinite(v) for v in b) or not b[0] < b[1]:
+            raise Refusal(f"parameters.{name}.bounds = {b}: give [low, high] with low < high")
+        if p.get("log", False) and b[0] <= 0:
+            raise Refusal(f"parameters.{name}.bounds = {b}: a log-scaled parameter needs low > 0")
+        for k in p["keys"]:
+            if str(k).startswith(stated):
+                raise Refusal(f"parameters.{name}.keys: {k} {why}")
+            node = OmegaConf.select(base, str(k), default=None)
+            if node is None:
+                closed_key(base, str(k), f"parameters.{name}.keys: {k}")  # names the unknown part
+                raise Refusal(f"parameters.{name}.keys: {k}: no such key in the config")
+            if not isinstance(node, (int, float)) or isinstance(node, bool):
+                raise Refusal(f"parameters.{name}.keys: {k} holds {node!r}, not a number")

@@ -39,85 +39,14 @@ from omegaconf import DictConfig, OmegaConf
 import models.schema  # noqa: F401  (registers the structured configs the cells compose)
 from models.indicators import STUDY_KEYS as CRITERIA
 from pipeline import study
+from pipeline.cells import Evaluator, Space, check_parameters
 from pipeline.cli import Refusal, atomic_output, stage
 
 ROOT = Path(__file__).resolve().parents[1]
 MAX_PARAMETERS = 8
 PENALTY = 1.0e3  # J of a point whose cells do not all run
-
-
-# ----------------------------------------------------------------------------- parameters
-class Space:
-    """The parameters as a unit box: x in [0, 1]^d <-> values (log-scaled where asked)."""
-
-    def __init__(self, params: dict):
-        self.names = list(params)
-        self.keys = [list(p["keys"]) for p in params.values()]
-        self.lo = np.array([float(p["bounds"][0]) for p in params.values()])
-        self.hi = np.array([float(p["bounds"][1]) for p in params.values()])
-        self.log = np.array([bool(p.get("log", False)) for p in params.values()])
-        self.units = [str(p.get("unit", "")) for p in params.values()]
-
-    def values(self, x) -> np.ndarray:
-        x = np.clip(np.asarray(x, float), 0.0, 1.0)
-        lin = self.lo + x * (self.hi - self.lo)
-        with np.errstate(divide="ignore", invalid="ignore"):  # log only where the parameter is log-scaled
-            lg = np.exp(np.log(self.lo) + x * (np.log(self.hi) - np.log(self.lo)))
-        return np.where(self.log, lg, lin)
-
-    def unit(self, v) -> np.ndarray:
-        v = np.asarray(v, float)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            lg = (np.log(v) - np.log(self.lo)) / (np.log(self.hi) - np.log(self.lo))
-        return np.clip(np.where(self.log, lg, (v - self.lo) / (self.hi - self.lo)), 0.0, 1.0)
-
-    def overrides(self, v) -> list[str]:
-        return [f"{k}={float(val):.6g}" for keys, val in zip(self.keys, v) for k in keys]
-
-
-# ----------------------------------------------------------------------------- evaluation
-class Evaluator:
-    """Runs cells at parameter values through the result cache and the matrix's launcher."""
-
-    def __init__(self, space: Space, fixed: list, launcher: str, n_jobs, out: Path):
-        from hydra import compose  # noqa: F401  (the caller's Hydra context composes the cells)
-
-        self.space, self.fixed, self.launcher, self.n_jobs = space, fixed, launcher, n_jobs
-        self.work = out.parent / f".{out.name}.runs"
-        self.index: dict = {}
-        self.n_sweeps = 0
-
-    def run(self, points: list[np.ndarray], cells: tuple) -> list[pd.DataFrame | None]:
-        """The matrix table (test, factors, criteria) of `cells` at each parameter vector; None where a cell
-        failed. The cells the cache does not hold, of every point, run as one sweep."""
-        from pipeline.cells import Progress, from_cache, gather, run_cells
-
-        base = self.fixed + ["identified=none"]
-        todo, per_point = [], []
-        for v in points:
-            params = dict(o.split("=", 1) for o in self.space.overrides(v))
-            cl = [study.CELLS[t - 1] for t in cells]
-            res, missing = from_cache(cl, base + [f"{k}={x}" for k, x in params.items()], self.index)
-            per_point.append((params, cl, res))
-            todo += [dict(c, **params) for c in missing]
-        got = {}
-        if todo:
-            sweep = self.work / f"sweep{self.n_sweeps}" / "0"
-            self.n_sweeps += 1
-            run_cells(todo, base, self.launcher, self.n_jobs, False, sweep, Progress(len(todo), "identify"))
-            names = list(study.FACTORS) + list(per_point[0][0])
-            got, _ = gather(sweep, {k: None for k in names})
-        out = []
-        for params, cl, res in per_point:
-            rows = []
-            for t, c in zip(cells, cl):
-                ind = res.get(tuple(c.values())) or got.get(tuple(c.values()) + tuple(params.values()))
-                if ind is None:
-                    rows = None
-                    break
-                rows.append({"test": t, **c, **{k: ind[k] for k in CRITERIA}})
-            out.append(pd.DataFrame(rows) if rows else None)
-        return out
+# the study's stated values and the occupant's and neck's own (validated on their rigs): never fitted
+STATED = ("design.k_joint", "design.d_x", "design.k_upper", "neck.", "occupant.")
 
 
 def objective(df: pd.DataFrame | None, table1: pd.DataFrame, weights) -> float:
@@ -136,8 +65,6 @@ def objective(df: pd.DataFrame | None, table1: pd.DataFrame, weights) -> float:
 def check(cfg, ctx) -> None:
     """The precheck: at most eight parameters, each with keys the config knows and bounds that hold the start;
     a known half; a search of at least one evaluation."""
-    from pipeline.cli import closed_key
-
     params = cfg.parameters
     if not params:
         raise Refusal("parameters: empty; give at least one parameter (keys, bounds)")
@@ -147,26 +74,8 @@ def check(cfg, ctx) -> None:
     if cfg.fit not in ("even", "odd"):
         raise Refusal(f"fit = {cfg.fit}: accepted: even, odd (the half fraction the fit sees)")
     base = ctx.compose("config", ["identified=none"], where="parameters: ")
-    stated = ("design.k_joint", "design.d_x", "design.k_upper", "neck.", "occupant.")
-    for name, p in params.items():
-        if not p.get("keys"):
-            raise Refusal(f"parameters.{name}.keys: empty; give the config keys the parameter sets")
-        b = list(p.get("bounds") or [])
-        if len(b) != 2 or not all(isinstance(v, (int, float)) and math.isfinite(v) for v in b) or not b[0] < b[1]:
-            raise Refusal(f"parameters.{name}.bounds = {b}: give [low, high] with low < high")
-        if p.get("log", False) and b[0] <= 0:
-            raise Refusal(f"parameters.{name}.bounds = {b}: a log-scaled parameter needs low > 0")
-        for k in p["keys"]:
-            if str(k).startswith(stated):
-                raise Refusal(f"parameters.{name}.keys: {k} is the study's stated value or the occupant's and "
-                              "neck's own (validated on their rigs); accepted: seat, headrest, pulse and K-lower "
-                              "curve inputs")
-            node = OmegaConf.select(base, str(k), default=None)
-            if node is None:
-                closed_key(base, str(k), f"parameters.{name}.keys: {k}")  # names the unknown part
-                raise Refusal(f"parameters.{name}.keys: {k}: no such key in the config")
-            if not isinstance(node, (int, float)) or isinstance(node, bool):
-                raise Refusal(f"parameters.{name}.keys: {k} holds {node!r}, not a number")
+    check_parameters(params, base, STATED, "is the study's stated value or the occupant's and neck's own (validated "
+                     "on their rigs); accepted: seat, headrest, pulse and K-lower curve inputs")
     s = cfg.search
     for k in ("initial", "local"):
         if not (isinstance(s[k], int) and s[k] >= 0):

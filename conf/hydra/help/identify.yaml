@@ -4,8 +4,8 @@ header: |
   python -m pipeline.identify [write=true] [fit=even|odd] [search.initial=N] [search.local=N]
 
   Identification of inputs the study does not publish: the bounded parameters of conf/identify.yaml (seat foam
-  and frame depth, foam loss, K-lower curve level, headrest foam and support, recliner elastic slope, pulse
-  duration) fitted on one half fraction of the study's 2^4 matrix (fit=even: tests 1 4 6 7 10 11 13 16), the
+  and frame depth, foam loss, K-lower curve level, headrest foam and support, recliner elastic slope, frame
+  unloading) fitted on one half fraction of the study's 2^4 matrix (fit=even: tests 1 4 6 7 10 11 13 16), the
   other half predicted without being seen. Writes evaluations.csv, table.csv, metrics.json and fit.png into
   output_dir; with write=true the fitted values go to conf/identified/study.yaml (only when the fit improved
   and the component rigs still pass). Every cell runs through the result cache and the matrix's launcher.
