@@ -182,6 +182,45 @@ stages:
       - outputs/anova/interactions.png:
           cache: false
 
+  trends:
+    # How far the matrix's design trends depend on the inputs the study does not publish (pipeline/trends.py):
+    # a Latin hypercube over them within their argued bounds, the sixteen cells at every point through the result
+    # cache (32 points: 512 sled runs, about four minutes on two cores); nothing is fitted.
+    cmd: python -m pipeline.trends
+    deps:
+      - pipeline/trends.py
+      - pipeline/cells.py
+      - pipeline/cache.py
+      - pipeline/study.py
+      - outputs/sled_inputs.json       # the sled model's code and config (stage sled_inputs)
+      - outputs/matrix/table1.csv      # the model's matrix at its configured values
+      - reference/paper_table1.csv
+      - conf/matrix.yaml
+    params:
+      - conf/identify.yaml:
+          - parameters
+      - conf/trends.yaml:
+          - parameters_from
+          - more
+          - points
+          - seed
+          - robust
+    outs:
+      - outputs/trends/samples.csv:
+          cache: false
+      - outputs/trends/effects.csv:
+          cache: false
+      - outputs/trends/drivers.csv:
+          cache: false
+      - outputs/trends/details.json:
+          cache: false
+    metrics:
+      - outputs/trends/metrics.json:
+          cache: true   # in DVC's cache, so that dvc exp show has every experiment's metrics
+    plots:
+      - outputs/trends/trends.png:
+          cache: false
+
   sensitivity:
     # Morris screening of six seat and pulse parameters over their ranges (conf/sensitivity.yaml, conf/space),
     # every point a sled run through the result cache; the surface's optimum checked by a sled run. About two
@@ -264,6 +303,8 @@ stages:
       - reference/paper_table1.csv
       - reference/paper_table2.csv
       - outputs/sensitivity/metrics.json
+      - outputs/trends/details.json
+      - outputs/trends/trends.png
     params:
       - conf/report.yaml:
           - matrix_overrides

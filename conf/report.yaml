@@ -10,6 +10,7 @@ inputs:
   anova: outputs/anova                 # pipeline.anova on the matrix
   sensitivity: outputs/sensitivity     # pipeline.sensitivity (optional: reported as not run when absent)
   identify: conf/identified            # pipeline.identify's record, checked in with its values (optional)
+  trends: outputs/trends               # pipeline.trends (optional: reported as not run when absent)
 reference: ""                          # the study's Table 1 and 2 folder; empty: reference/
 output_dir: outputs/report
 rating_severity: medium                # conf/ratings/euroncap.yaml severity the cells are rated against (section 7)

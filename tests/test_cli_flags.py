@@ -12,7 +12,7 @@ import yaml
 
 from conftest import ROOT
 
-APPS = ["simulate", "matrix", "anova", "validate_neck", "validate_sled", "sensitivity", "report"]
+APPS = ["simulate", "matrix", "anova", "identify", "trends", "validate_neck", "validate_sled", "sensitivity", "report"]
 BIN = Path(sys.executable).parent
 
 

@@ -9,7 +9,7 @@ import yaml
 
 from conftest import ROOT
 
-STAGES = ["validate_neck", "validate_sled", "matrix", "anova", "report"]
+STAGES = ["validate_neck", "validate_sled", "matrix", "anova", "trends", "report"]
 
 
 def test_stages_commands_and_dependencies_exist():

@@ -13,7 +13,7 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGES = ("models", "pipeline")
-STAGES = ("simulate", "matrix", "anova", "identify", "sensitivity", "validate_neck", "validate_sled", "report",
+STAGES = ("simulate", "matrix", "anova", "identify", "trends", "sensitivity", "validate_neck", "validate_sled", "report",
           "inputs")
 
 

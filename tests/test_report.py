@@ -90,7 +90,7 @@ def _inputs(tmp: Path, table: pd.DataFrame, anova=True, validation=True) -> dict
 
 
 def _overrides(inputs: dict, out: Path) -> list[str]:
-    known = ("matrix", "anova", "neck", "sled")  # conf/report.yaml inputs; others are added with +
+    known = ("matrix", "anova", "neck", "sled", "trends")  # conf/report.yaml inputs; others are added with +
     return [f"{'' if k in known else '+'}inputs.{k}={v}" for k, v in inputs.items()] + [f"output_dir={out}"]
 
 
@@ -549,3 +549,55 @@ def test_the_mini_sled_on_another_seat_is_reported_beside_the_assumed_one(tmp_pa
     assert "on a rigid seat whose seatback does not turn under the headrest (seatback.recliner_stiffness=1.0e6) " \
            "separate the headrests by 0.31 for the Hybrid III neck, 0.36 for the RID3 replica, so the finding is " \
            "reproduced there" in page
+
+
+def _trends(folder: Path, table: pd.DataFrame, shift: float = 0.0):
+    """pipeline.trends' outputs for a matrix table (its effects as the model's, `shift` added to them all), the
+    points made up: every effect at the model's value times a factor from 0.5 to 1.5, and for the K-joint's
+    effect on the head angle a spread across zero that `a` decides."""
+    import numpy as np
+
+    from pipeline import study as st
+    from pipeline.trends import _figure, analyse, effects_of, headline
+
+    folder.mkdir(parents=True)
+    model = {k: v + shift for k, v in effects_of(table).items()}
+    ref = effects_of(pd.read_csv(REF / "paper_table1.csv"))
+    a = np.linspace(0.0, 1.0, 20)
+    rows = {"point": range(20), "a": a, "failed": [False] * 20}
+    rows.update({k: v * (0.5 + a) for k, v in model.items()})
+    rows["head_angle:k_joint"] = 4.0 * a - 3.0  # the study's sign (+) at a > 3/4
+    samples = pd.DataFrame(rows)
+    eff, _ = analyse(samples, ["a"], ref, model, 0.9)
+    eff.to_csv(folder / "effects.csv", index=False)
+    d = {"inputs": {"a": {"keys": ["x.a"], "bounds": [1.0, 20000.0], "log": True, "unit": "N/m",
+                          "reason": "a made-up input"}}, **headline(eff, 20, 0, 0.9)}
+    (folder / "details.json").write_text(json.dumps(d))
+    _figure(eff, folder / "trends.png")
+    return st
+
+
+def test_the_trends_robustness_is_reported_with_its_shares(tmp_path):
+    table = _study_table()
+    inputs = _inputs(tmp_path, table)
+    _trends(tmp_path / "trends", table)
+    inputs["trends"] = tmp_path / "trends"
+    doc = _make(inputs, tmp_path / "out")
+    sec = {s.id: s for s in doc.sections}["trends"]
+    assert sec.appendix and not sec.not_run
+    page = re.sub(r"\s+", " ", html.unescape((tmp_path / "out" / "report.html").read_text()).replace("\xa0", " "))
+    assert "20 points of a Latin hypercube over 1 of those inputs" in page and "1 to 20 000 N/m (log scale)" in page  # (its thin space made a space)
+    # the K-joint's effect on the head angle: 4a - 3 > 0 at 5 of the 20 points
+    assert "The recliner's (K-joint) effect has the study's sign on the head angle at 25% of them (-2.8 to +0.8 deg, " \
+           "the study +0.9)" in page
+    assert "joint's effect has the study's sign on the head angle at 25% of them" in page  # the conclusions' gist
+    assert pdf_violations(tmp_path / "out" / "report.pdf") == []
+
+
+def test_trends_of_another_matrix_are_not_reported(tmp_path):
+    table = _study_table()
+    inputs = _inputs(tmp_path, table)
+    _trends(tmp_path / "trends", table, shift=1.0)  # its model effects are not this matrix's
+    inputs["trends"] = tmp_path / "trends"
+    doc = _make(inputs, tmp_path / "out")
+    assert "rerun pipeline.trends after the matrix" in {s.id: s for s in doc.sections}["trends"].not_run
