@@ -23,6 +23,7 @@ metrics.json (the headline counts), trends.png (every effect's spread against th
 from __future__ import annotations
 
 import json
+import shutil
 import sys
 import time
 from pathlib import Path
@@ -34,7 +35,7 @@ from omegaconf import DictConfig, OmegaConf
 import models.schema  # noqa: F401  (registers the structured configs the cells compose)
 from models.indicators import STUDY_KEYS as CRITERIA
 from pipeline import study
-from pipeline.cells import Evaluator, Space, check_parameters
+from pipeline.cells import Evaluator, Interrupted, Space, check_parameters
 from pipeline.cli import Refusal, atomic_output, check_overrides, check_sim, stage
 
 # the study's stated values (its design factors, the RID geometry) are what the trends are of: never varied
@@ -215,7 +216,13 @@ def main(cfg: DictConfig) -> None:
     pts = sample(space, int(cfg.points), int(cfg.seed))
     ev = Evaluator(space, fixed, mcfg.launcher, mcfg.n_jobs, out, label="trends")
     print(f"trends: {len(pts)} points x 16 cells over {len(space.names)} inputs", file=sys.stderr, flush=True)
-    tables = ev.run(list(pts), tuple(range(1, 17)))
+    try:
+        tables = ev.run(list(pts), tuple(range(1, 17)))
+    except Interrupted:
+        shutil.rmtree(ev.work, ignore_errors=True)
+        print("trends: interrupted; the finished runs are kept in the result cache, the same command resumes with "
+              "the missing ones", file=sys.stderr)
+        sys.exit(130)
     rows = []
     for i, (v, df) in enumerate(zip(pts, tables)):
         rows.append({"point": i, **{n: float(x) for n, x in zip(space.names, v)}, "failed": df is None,
@@ -240,10 +247,7 @@ def main(cfg: DictConfig) -> None:
         _figure(eff, tmp / "trends.png")
         (tmp / "details.json").write_text(json.dumps(details, indent=1, default=float))
         (tmp / "metrics.json").write_text(json.dumps(m, indent=1))
-    if ev.work.exists():
-        import shutil
-
-        shutil.rmtree(ev.work, ignore_errors=True)
+    shutil.rmtree(ev.work, ignore_errors=True)
     print(f"trends: {m['robust_signs']} of 20 effect signs robust (at {cfg.robust:.0%} of {len(samples) - n_failed} "
           f"points), {m['robust_and_as_study']} of them the study's; the study's sign reached at some point for "
           f"{m['study_sign_reached_somewhere']}, at half the points or more for {m['study_sign_at_half_or_more']}")
