@@ -34,3 +34,21 @@ def sled(*overrides):
 @pytest.fixture
 def cfg():
     return make_cfg()
+
+
+def run_app(app: str, *args, cwd=ROOT, timeout=900):
+    """`python -m pipeline.<app> args...` in a fresh process, the project on its path."""
+    import os
+    import subprocess
+
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    return subprocess.run([sys.executable, "-m", f"pipeline.{app}", *args], cwd=cwd, env=env, capture_output=True,
+                          text=True, timeout=timeout)
+
+
+def assert_refused(p, expect: str, out: Path) -> None:
+    """A refusal: exit code 2, one line on stderr naming `expect`, and no `out` written."""
+    assert p.returncode == 2, p.stderr
+    lines = [ln for ln in p.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and expect in lines[0], p.stderr
+    assert not out.exists()

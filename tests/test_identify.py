@@ -1,15 +1,12 @@
 """Identification: the halves, the parameter space, the objective, and the stage through its command line."""
 import json
-import os
-import subprocess
-import sys
 
 import numpy as np
 import pandas as pd
 import pytest
 import yaml
 
-from conftest import ROOT
+from conftest import assert_refused, run_app
 from pipeline import study
 from pipeline.identify import Space, objective
 
@@ -49,10 +46,8 @@ def test_objective_is_zero_at_the_study_and_grows_away_from_it():
     assert objective(None, t1, w) >= 1e3  # a point whose cells did not run
 
 
-def _run(*args, cwd=ROOT, timeout=900):
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
-    return subprocess.run([sys.executable, "-m", "pipeline.identify", *args], cwd=cwd, env=env,
-                          capture_output=True, text=True, timeout=timeout)
+def _run(*args, **kw):
+    return run_app("identify", *args, **kw)
 
 
 @pytest.mark.parametrize("args, expect", [
@@ -63,11 +58,7 @@ def _run(*args, cwd=ROOT, timeout=900):
     (["search.initial=0", "search.local=0"], "search"),
 ])
 def test_bad_input_is_refused_in_one_line(tmp_path, args, expect):
-    p = _run(*args, f"output_dir={tmp_path / 'out'}")
-    assert p.returncode == 2, p.stderr
-    lines = [l for l in p.stderr.splitlines() if l.strip()]
-    assert len(lines) == 1 and expect in lines[0], p.stderr
-    assert not (tmp_path / "out").exists()
+    assert_refused(_run(*args, f"output_dir={tmp_path / 'out'}"), expect, tmp_path / "out")
 
 
 @pytest.mark.slow

@@ -1,15 +1,12 @@
 """The trends' robustness to the unpublished inputs: the Latin hypercube, the shares, percentiles and drivers of
 the analysis on made-up samples, the stage's refusals, and a short run through its command line."""
 import json
-import os
-import subprocess
-import sys
 
 import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import ROOT
+from conftest import assert_refused, run_app
 from models.indicators import STUDY_KEYS as CRITERIA
 from pipeline import study
 from pipeline.cells import Space
@@ -78,10 +75,8 @@ def test_analysis_gives_the_shares_the_spread_and_the_input_that_decides():
     assert m["study_sign_at_half_or_more"] == (20 if share >= 0.5 else 19)
 
 
-def _run(*args, cwd=ROOT, timeout=600):
-    env = dict(os.environ, PYTHONPATH=str(ROOT))
-    return subprocess.run([sys.executable, "-m", "pipeline.trends", *args], cwd=cwd, env=env,
-                          capture_output=True, text=True, timeout=timeout)
+def _run(*args, **kw):
+    return run_app("trends", *args, **kw)
 
 
 @pytest.mark.parametrize("args, expect", [
@@ -95,11 +90,7 @@ def _run(*args, cwd=ROOT, timeout=600):
     (["model_table=nowhere/table1.csv"], "model_table = nowhere/table1.csv"),
 ])
 def test_bad_input_is_refused_in_one_line(tmp_path, args, expect):
-    p = _run(*args, f"output_dir={tmp_path / 'out'}")
-    assert p.returncode == 2, p.stderr
-    lines = [ln for ln in p.stderr.splitlines() if ln.strip()]
-    assert len(lines) == 1 and expect in lines[0], p.stderr
-    assert not (tmp_path / "out").exists()
+    assert_refused(_run(*args, f"output_dir={tmp_path / 'out'}"), expect, tmp_path / "out")
 
 
 @pytest.mark.slow
