@@ -130,9 +130,11 @@ def test_an_interrupted_matrix_stops_with_one_line_and_resumes_with_only_its_mis
         "output_dir": str(tmp_path / "out"), "reference": "", "figures": False}))
     cmd = [sys.executable, "-m", "pipeline.matrix", "-cd", str(conf), "-cn", "resume",
            f"hydra.run.dir={tmp_path / 'hydra'}"]
-    # its own process group, as a shell runs a foreground job: Ctrl-C is a SIGINT to that group
+    # its own process group, as a shell runs a foreground job: Ctrl-C is a SIGINT to that group. A foreground
+    # job takes SIGINT's default action even when this test runs in the background (where a shell ignores
+    # SIGINT, and a Python started so never raises KeyboardInterrupt)
     p = subprocess.Popen(cmd, cwd=ROOT, env=_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                         start_new_session=True)
+                         start_new_session=True, preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     t0 = time.time()
     while not list((tmp_path / "out" / "sweep").glob("*/*/indicators.json")):
         assert p.poll() is None and time.time() - t0 < 300, "no cell finished"
