@@ -59,6 +59,7 @@ from pipeline.document import (G, Bullets, Col, Document, Figure, Heading, Parag
 from pipeline.study import FACTORS, SIGNIFICANT, VERY_SIGNIFICANT, MatrixError
 from pipeline.study import REFERENCE as STUDY_TABLES
 from pipeline.study import terms as study_terms
+from pipeline.study import main_effects as study_main_effects
 from pipeline.study import validate as validate_study_matrix
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -1462,17 +1463,11 @@ def trend_effects(ctx: Context) -> tuple[dict, pd.DataFrame]:
     if ctx.study is None or not ctx.matrix.is_study:
         raise NotRun("the trends' robustness is of the study's 2^4 design, and this matrix is not it")
     model = {(r.criterion, r.factor): r.model for r in eff.itertuples()}
-    mine = study_effects_of(ctx.matrix.table)
+    mine = study_main_effects(ctx.matrix.table)
     if any(not math.isclose(model[k], v, rel_tol=1e-4, abs_tol=1e-4) for k, v in mine.items()):
         raise NotRun(f"{ctx.path('trends', 'effects.csv')} is not of {ctx.matrix.path} (its model effects differ): "
                      "rerun pipeline.trends after the matrix")
     return d, eff
-
-
-def study_effects_of(table: pd.DataFrame) -> dict:
-    """(criterion, factor) -> main effect (high minus low level) of a matrix table."""
-    return {(c, f): float(table.loc[table[f] == HIGH[f], c].mean() - table.loc[table[f] == LOW[f], c].mean())
-            for c in CRITERIA for f in FACTORS}
 
 
 def _plain(v: float) -> str:
@@ -1513,8 +1508,8 @@ def trends_section(ctx: Context) -> list:
                      "share": r.share_study_sign, "driver": drv})
     table = pd.DataFrame(rows)
     return [
-        Paragraph(f"The matrix runs the model at one choice of every input the study does not publish. Which of its "
-                  f"trends belong to its mechanisms and which to that choice: {d['points']} points of a Latin "
+        Paragraph(f"The matrix runs the model at one choice of every input the study does not publish. To tell which "
+                  f"of its trends belong to its mechanisms and which to that choice, {d['points']} points of a Latin "
                   f"hypercube over {len(d['inputs'])} of those inputs, each within the bounds of {{tab:trend_inputs}}, "
                   f"each ran the sixteen cells ({16 * d['points']} sled runs; {d['failed']} points failed); nothing "
                   "was fitted. The bounds are assumptions, argued in conf/identify.yaml and conf/trends.yaml.", "lead"),
