@@ -189,6 +189,7 @@ stages:
     cmd: python -m pipeline.trends
     deps:
       - pipeline/trends.py
+      - pipeline/gsa.py
       - pipeline/cells.py
       - pipeline/cache.py
       - pipeline/study.py

@@ -72,6 +72,22 @@ class Interrupted(Exception):
     """Ctrl-C during the sweep (its processes are ended)."""
 
 
+def runs_dir(out: Path) -> Path:
+    """Where a stage that writes into `out` keeps its sweeps' job directories while it runs."""
+    return out.parent / f".{out.name}.runs"
+
+
+def end_interrupted(label: str, out: Path):
+    """A stage's end on Interrupted: its sweeps' job directories removed, one line, exit 130 (its outputs untouched;
+    the runs that finished are in the result cache)."""
+    import shutil
+
+    shutil.rmtree(runs_dir(out), ignore_errors=True)
+    print(f"{label}: interrupted; the finished runs are kept in the result cache, the same command resumes with the "
+          "missing ones", file=sys.stderr)
+    sys.exit(130)
+
+
 def _finished(sweep_root: Path) -> int:
     return sum(1 for job in sweep_root.glob("*/*") if job.is_dir() and not job.name.startswith(".")
                and ((job / "indicators.json").is_file() or (job / "failed.json").is_file()))
@@ -248,7 +264,7 @@ class Evaluator:
 
     def __init__(self, space: Space, fixed: list, launcher: str, n_jobs, out: Path, label: str = "identify"):
         self.space, self.fixed, self.launcher, self.n_jobs, self.label = space, fixed, launcher, n_jobs, label
-        self.work = out.parent / f".{out.name}.runs"
+        self.work = runs_dir(out)
         self.index: dict = {}
         self.n_sweeps = 0
 
@@ -281,8 +297,6 @@ class Evaluator:
                 rows.append({"test": t, **c, **{k: ind[k] for k in CRITERIA}})
             out.append(pd.DataFrame(rows) if rows else None)
         return out
-
-
 
 
 def check_parameters(params, base, stated: tuple, why: str) -> None:

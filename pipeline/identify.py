@@ -26,7 +26,6 @@ from __future__ import annotations
 
 import datetime
 import json
-import math
 import subprocess
 import sys
 import time
@@ -39,7 +38,7 @@ from omegaconf import DictConfig, OmegaConf
 import models.schema  # noqa: F401  (registers the structured configs the cells compose)
 from models.indicators import STUDY_KEYS as CRITERIA
 from pipeline import study
-from pipeline.cells import Evaluator, Interrupted, Space, check_parameters
+from pipeline.cells import Evaluator, Interrupted, Space, check_parameters, end_interrupted
 from pipeline.cli import Refusal, atomic_output, stage
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -94,16 +93,10 @@ def _start(space: Space, cfg_base) -> np.ndarray:
 
 @stage("identify", check=check)
 def main(cfg: DictConfig) -> None:
-    out = Path(cfg.output_dir)
     try:
         identify(cfg)
     except Interrupted:  # Ctrl-C during a sweep: its processes are ended
-        import shutil
-
-        shutil.rmtree(out.parent / f".{out.name}.runs", ignore_errors=True)
-        print("identify: interrupted; the finished runs are kept in the result cache, the same command resumes "
-              "with the missing ones", file=sys.stderr)
-        sys.exit(130)
+        end_interrupted("identify", Path(cfg.output_dir))
 
 
 def identify(cfg: DictConfig) -> None:

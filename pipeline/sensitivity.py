@@ -658,7 +658,7 @@ def headline(m: dict) -> dict:
 def main(cfg: DictConfig) -> None:
     from hydra import compose
 
-    from pipeline.cells import Interrupted
+    from pipeline.cells import Interrupted, end_interrupted, runs_dir
 
     t0 = time.time()
     out = Path(cfg.output_dir)
@@ -681,17 +681,14 @@ def main(cfg: DictConfig) -> None:
         pp = Parameters(params, ends)
         ev = SledEvaluator(pp, common, str(cfg.launcher or mcfg.launcher),
                            cfg.n_jobs if cfg.n_jobs is not None else mcfg.n_jobs,
-                           out.parent / f".{out.name}.runs")
+                           runs_dir(out))
         outputs = _outputs(cfg)
         rating = _rating(cfg)
     space = pp.space
     try:
         res = run(cfg, ev, space, outputs, rating)
     except Interrupted:
-        shutil.rmtree(out.parent / f".{out.name}.runs", ignore_errors=True)
-        print("sensitivity: interrupted; the finished runs are kept in the result cache, the same command resumes "
-              "with the missing ones", file=sys.stderr)
-        sys.exit(130)
+        end_interrupted("sensitivity", out)
     m = cfg.method
     key = gsa.ranking_index(m.name)
     metrics = {"method": m.name, "n": int(m.n), "parameters": space.names,
@@ -763,7 +760,7 @@ def main(cfg: DictConfig) -> None:
         metrics["seconds"] = round(time.time() - t0, 1)
         (tmp / "details.json").write_text(json.dumps(metrics, indent=1))
         (tmp / "metrics.json").write_text(json.dumps(headline(metrics), indent=1))
-    shutil.rmtree(out.parent / f".{out.name}.runs", ignore_errors=True)
+    shutil.rmtree(runs_dir(out), ignore_errors=True)
     wall = time.time() - t0
     print(f"sensitivity: {m.name} N={m.n}, {len(res['x'])} points ({ev.computed} computed), "
           f"surface Q2 min {metrics['surface']['q2_min'] if metrics['surface']['q2_min'] is not None else float('nan'):.2f}"

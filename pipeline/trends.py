@@ -35,7 +35,8 @@ from omegaconf import DictConfig, OmegaConf
 import models.schema  # noqa: F401  (registers the structured configs the cells compose)
 from models.indicators import STUDY_KEYS as CRITERIA
 from pipeline import study
-from pipeline.cells import Evaluator, Interrupted, Space, check_parameters
+from pipeline import gsa
+from pipeline.cells import Evaluator, Interrupted, Space, check_parameters, end_interrupted
 from pipeline.cli import Refusal, atomic_output, check_overrides, check_sim, stage
 
 # the study's stated values (its design factors, the RID geometry) are what the trends are of: never varied
@@ -61,8 +62,7 @@ def sample(space: Space, points: int, seed: int) -> np.ndarray:
     from SALib.sample import latin
 
     problem = {"num_vars": len(space.names), "names": list(space.names), "bounds": [[0.0, 1.0]] * len(space.names)}
-    u = latin.sample(problem, int(points), seed=int(seed))
-    return np.vectorize(lambda x: float(f"{float(x):.6g}"))(space.values(u))
+    return gsa.round6(space.values(latin.sample(problem, int(points), seed=int(seed))))
 
 
 def effects_of(df: pd.DataFrame | None) -> dict:
@@ -219,10 +219,7 @@ def main(cfg: DictConfig) -> None:
     try:
         tables = ev.run(list(pts), tuple(range(1, 17)))
     except Interrupted:
-        shutil.rmtree(ev.work, ignore_errors=True)
-        print("trends: interrupted; the finished runs are kept in the result cache, the same command resumes with "
-              "the missing ones", file=sys.stderr)
-        sys.exit(130)
+        end_interrupted("trends", out)
     rows = []
     for i, (v, df) in enumerate(zip(pts, tables)):
         rows.append({"point": i, **{n: float(x) for n, x in zip(space.names, v)}, "failed": df is None,
