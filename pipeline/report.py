@@ -1457,7 +1457,9 @@ TREND_INPUT_NAMES = {"frame_depth": "seatback foam before the frame", "seat_foam
 
 
 def trend_effects(ctx: Context) -> tuple[dict, pd.DataFrame]:
-    """(pipeline.trends' details, its effects table), checked to be of this matrix's model table."""
+    """(pipeline.trends' details, its effects table), checked to be of this matrix's model table. Read once."""
+    if "trend_effects" in ctx.memo:
+        return ctx.memo["trend_effects"]
     d = ctx.json("trends", "details.json")
     eff = ctx.csv("trends", "effects.csv", keep_default_na=False, na_values=[""])
     if ctx.study is None or not ctx.matrix.is_study:
@@ -1467,6 +1469,7 @@ def trend_effects(ctx: Context) -> tuple[dict, pd.DataFrame]:
     if any(not math.isclose(model[k], v, rel_tol=1e-4, abs_tol=1e-4) for k, v in mine.items()):
         raise NotRun(f"{ctx.path('trends', 'effects.csv')} is not of {ctx.matrix.path} (its model effects differ): "
                      "rerun pipeline.trends after the matrix")
+    ctx.memo["trend_effects"] = (d, eff)
     return d, eff
 
 
