@@ -130,17 +130,18 @@ def run_cells(cells_: list[dict], fixed, launcher, n_jobs, figures, sweep_dir: P
     env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
     sweep_dir.parent.mkdir(parents=True, exist_ok=True)
     log = sweep_dir.parent / f"{sweep_dir.name}.log"
-    with open(log, "w") as err:
-        proc = subprocess.Popen(cmd, cwd=os.getcwd(), env=env, stdout=subprocess.DEVNULL, stderr=err,
-                                start_new_session=True)
-        try:
+    proc = None
+    try:  # a Ctrl-C at any point, even while the sweep starts, ends the sweep (its own session does not get it)
+        with open(log, "w") as err:
+            proc = subprocess.Popen(cmd, cwd=os.getcwd(), env=env, stdout=subprocess.DEVNULL, stderr=err,
+                                    start_new_session=True)
             while proc.poll() is None:
                 progress.show(base + _finished(sweep_dir.parent))
                 time.sleep(0.5)
-        except KeyboardInterrupt:
-            _end(proc)
-            raise Interrupted() from None
-        finally:
+    except KeyboardInterrupt:
+        raise Interrupted() from None
+    finally:
+        if proc is not None:
             _end(proc)
     progress.show(base + _finished(sweep_dir.parent))
     if proc.returncode != 0:

@@ -95,7 +95,7 @@ def _start(space: Space, cfg_base) -> np.ndarray:
 def main(cfg: DictConfig) -> None:
     try:
         identify(cfg)
-    except Interrupted:  # Ctrl-C during a sweep: its processes are ended
+    except (Interrupted, KeyboardInterrupt):  # Ctrl-C during a sweep (its processes are ended) or between sweeps
         end_interrupted("identify", Path(cfg.output_dir))
 
 

@@ -687,7 +687,7 @@ def main(cfg: DictConfig) -> None:
     space = pp.space
     try:
         res = run(cfg, ev, space, outputs, rating)
-    except Interrupted:
+    except (Interrupted, KeyboardInterrupt):  # during a sweep (its processes are ended) or between sweeps
         end_interrupted("sensitivity", out)
     m = cfg.method
     key = gsa.ranking_index(m.name)
