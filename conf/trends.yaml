@@ -40,6 +40,15 @@ more:                       # further unpublished inputs: the config keys each s
     log: false
     unit: "-"
     reason: the head's skin and hair (a dummy's vinyl skin) on headrest trim (0.3 assumed)
+  headrest_face:
+    keys: [headrest.face_angle_deg]
+    bounds: [-5.0, 20.0]
+    log: false
+    unit: deg
+    reason: the study meshed its real headrest and gives its shape only as a figure (a vertical face assumed);
+      production headrest faces range from a few degrees forward of the vertical to about parallel to the
+      seatback (20 deg behind the vertical); where the face meets the head decides how the headrest's push
+      turns the head about its condyles
   pulse_duration:
     keys: [pulse.duration]
     bounds: [0.08, 0.13]

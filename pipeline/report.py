@@ -1453,7 +1453,7 @@ TREND_INPUT_NAMES = {"frame_depth": "seatback foam before the frame", "seat_foam
                      "recliner_stiffness": "recliner elastic slope", "frame_unloading": "frame unloading slope",
                      "seatback_mass": "seatback mass", "lumbar_stiffness": "lumbar stiffness",
                      "seat_friction": "occupant-seatback friction", "headrest_friction": "head-headrest friction",
-                     "pulse_duration": "pulse duration"}
+                     "headrest_face": "headrest face angle", "pulse_duration": "pulse duration"}
 
 
 def trend_effects(ctx: Context) -> tuple[dict, pd.DataFrame]:
