@@ -269,15 +269,19 @@ class Evaluator:
         self.index: dict = {}
         self.n_sweeps = 0
 
-    def run(self, points: list[np.ndarray], cells: tuple) -> list[pd.DataFrame | None]:
+    def run(self, points: list[np.ndarray], cells: tuple, lookup: bool = True) -> list[pd.DataFrame | None]:
         """The matrix table (test, factors, criteria) of `cells` at each parameter vector; None where a cell
-        failed. The cells the cache does not hold, of every point, run as one sweep."""
+        failed. The cells the cache does not hold, of every point, run as one sweep. lookup=False sends every
+        cell to the sweep, whose jobs read the ones the cache holds: for many points at once, this composes
+        them in the launcher's workers instead of one by one here (few points, as a search asks, are looked
+        up here: a sweep costs seconds to start)."""
         base = self.fixed + ["identified=none"]
         todo, per_point = [], []
         for v in points:
             params = dict(o.split("=", 1) for o in self.space.overrides(v))
             cl = [study.CELLS[t - 1] for t in cells]
-            res, missing = from_cache(cl, base + [f"{k}={x}" for k, x in params.items()], self.index)
+            res, missing = from_cache(cl, base + [f"{k}={x}" for k, x in params.items()], self.index) if lookup \
+                else ({}, list(cl))
             per_point.append((params, cl, res))
             todo += [dict(c, **params) for c in missing]
         got = {}

@@ -38,16 +38,16 @@ def test_a_ctrl_c_ends_the_sweep_and_its_processes(tmp_path, monkeypatch):
     assert len(procs) == 1 and procs[0].poll() is not None  # the sweep's process ended, not left running
 
 
-def test_trends_interrupted_during_its_cache_lookup_cleans_up_and_says_it_resumes(tmp_path, monkeypatch, capsys):
+def test_trends_interrupted_before_its_sweep_is_watched_cleans_up_and_says_it_resumes(tmp_path, monkeypatch, capsys):
     from pipeline import trends
 
     out = tmp_path / "trends"
     runs = cells.runs_dir(out)
     (runs / "sweep0").mkdir(parents=True)  # a sweep of this run's, left by an earlier point
 
-    def lookup(*a, **k):
+    def start(*a, **k):  # a Ctrl-C landing as the sweep starts (its cells written, its process not yet watched)
         raise KeyboardInterrupt
-    monkeypatch.setattr(cells, "from_cache", lookup)
+    monkeypatch.setattr(cells, "run_cells", start)
     with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
         cfg = compose("trends", overrides=[f"output_dir={out}", "points=2",
                                            f"model_table={study.REFERENCE / 'paper_table1.csv'}"])

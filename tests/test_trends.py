@@ -101,7 +101,7 @@ def test_a_short_run_writes_every_point_and_every_effect(tmp_path):
     t1.to_csv(model, index=False)  # the study's own table stands for the model's here
     out = tmp_path / "tr"
     p = _run("parameters_from=", "~more.seatback_mass", "~more.lumbar_stiffness", "~more.seat_friction",
-             "points=2", f"model_table={model}", f"output_dir={out}",
+             "~more.headrest_face", "points=2", f"model_table={model}", f"output_dir={out}",
              f"extra=['solver.duration=0.03','solver.settle_time=0.1','solver.settle_speed=100',"
              f"'cache.dir={tmp_path / 'c'}']")
     assert p.returncode == 0, p.stderr[-3000:]
