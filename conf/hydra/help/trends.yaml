@@ -10,7 +10,7 @@ header: |
   matrix's table1.csv), and the input that decides it most (Spearman). Nothing is fitted. Writes samples.csv,
   effects.csv, drivers.csv, details.json, metrics.json and trends.png into output_dir.
 footer: |
-  Example: python -m pipeline.trends points=64 seed=2     (16 x points sled runs; about 8 s a point on 2 cores)
+  Example: python -m pipeline.trends points=64 seed=2     (16 x points sled runs; about 5 s a point on 2 cores)
   Hydra's flags: --hydra-help.
 template: |
   ${hydra.help.header}
