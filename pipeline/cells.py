@@ -128,7 +128,6 @@ def run_cells(cells_: list[dict], fixed, launcher, n_jobs, figures, sweep_dir: P
     if launcher == "joblib":
         cmd.append(f"hydra.launcher.n_jobs={n_jobs}")
     env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
-    sweep_dir.parent.mkdir(parents=True, exist_ok=True)
     log = sweep_dir.parent / f"{sweep_dir.name}.log"
     proc = None
     try:  # a Ctrl-C at any point, even while the sweep starts, ends the sweep (its own session does not get it)

@@ -218,7 +218,7 @@ def main(cfg: DictConfig) -> None:
     print(f"trends: {len(pts)} points x 16 cells over {len(space.names)} inputs", file=sys.stderr, flush=True)
     try:
         tables = ev.run(list(pts), tuple(range(1, 17)), lookup=False)  # 16 x points cells: the workers compose
-    except (Interrupted, KeyboardInterrupt):  # during the sweep (its processes are ended) or the cache lookup
+    except (Interrupted, KeyboardInterrupt):  # during the sweep (its processes are ended) or before it starts
         end_interrupted("trends", out)
     rows = []
     for i, (v, df) in enumerate(zip(pts, tables)):
