@@ -1,6 +1,11 @@
 """The study's five neck indicators, as positive peak magnitudes (the way its Table 1 lists them).
 
 - head_angle: peak head-to-torso extension (deg), 0 when the head never extends relative to the torso;
+  split at the head's first contact with the headrest into `head_angle_at_contact` (the head-to-torso angle
+  then, extension positive, negative when the head meets the headrest flexed) and `head_angle_after_contact`
+  (the extension gained on the headrest: the largest extension from the contact on, less the extension at
+  contact, counted from 0 when the head arrives flexed; so head_angle = max(at contact, 0) + after contact when
+  the peak comes after the contact); both None when the head never meets the headrest;
 - my_sup / my_inf: peak extension moment at the occipital condyle / at C7-T1 (N m): the largest -My (SAE J211);
 - fx_sup / fx_inf: peak rear-impact shear at the occipital condyle / at C7-T1 (N): the largest +Fx (SAE J211,
   the neck pushing the head forward as the torso is driven under it).
@@ -21,6 +26,17 @@ def _peak(t, x):
     return max(0.0, float(x[i])), float(t[i])
 
 
+def contact_split(t, angle, first_contact) -> dict:
+    """The head-to-torso extension at the head's first headrest contact (linear between samples) and the
+    extension gained from then on (see the module's docstring); None for both without contact."""
+    if first_contact is None:
+        return {"head_angle_at_contact": None, "head_angle_after_contact": None}
+    at = float(np.interp(first_contact, t, angle))
+    later = angle[t >= first_contact]
+    peak = float(later.max()) if later.size else at
+    return {"head_angle_at_contact": at, "head_angle_after_contact": max(0.0, peak - max(at, 0.0))}
+
+
 def compute(df, first_contact=None) -> dict:
     t = df["t"].to_numpy()
     out = {}
@@ -35,6 +51,7 @@ def compute(df, first_contact=None) -> dict:
         out[key] = v
         out[f"{key}_time"] = tv
     out["headrest_contact_time"] = first_contact
+    out.update(contact_split(t, df["head_torso_angle"].to_numpy(), first_contact))
     out["recliner_rotation_max"] = float(df["recliner_rot"].max())
     out["recliner_plastic_final"] = float(df["recliner_plastic"].iloc[-1])
     out["recliner_elastic_max"] = float(df["recliner_elastic"].max())  # the largest elastic (recoverable) part
@@ -51,7 +68,8 @@ def compute(df, first_contact=None) -> dict:
 
 STUDY_KEYS = ("head_angle", "my_inf", "fx_inf", "my_sup", "fx_sup")  # the study's Table 1 order
 UNITS = {"head_angle": "deg", "my_inf": "N m", "fx_inf": "N", "my_sup": "N m", "fx_sup": "N",
-         "headrest_contact_time": "s", "recliner_rotation_max": "deg", "recliner_plastic_final": "deg",
+         "headrest_contact_time": "s", "head_angle_at_contact": "deg", "head_angle_after_contact": "deg",
+         "recliner_rotation_max": "deg", "recliner_plastic_final": "deg",
          "recliner_elastic_max": "deg",
          "head_headrest_force_max": "N",
          **{f"{p}_defl_max": "m" for p in ("upper_plane", "lower_plane", "upper_beam", "lower_beam", "headrest")}}
