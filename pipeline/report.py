@@ -800,6 +800,58 @@ def _side(ctx: Context) -> pd.DataFrame:
     return ctx.matrix.table.merge(study, on=list(FACTORS), suffixes=("", "_study")).sort_values("test")
 
 
+SPLIT = ("head_angle_at_contact", "head_angle_after_contact")  # models/indicators.py contact_split
+
+
+def _tests(tests) -> str:
+    return _and([str(int(t)) for t in tests])
+
+
+def _span(v, digits: int = 1) -> str:
+    lo, hi = float(np.min(v)), float(np.max(v))
+    return f"{lo:.{digits}f}" if round(lo, digits) == round(hi, digits) else f"{lo:.{digits}f} to {hi:.{digits}f}"
+
+
+def split_summary(side: pd.DataFrame) -> str:
+    """One paragraph's sentences: how much of the peak extension the head gains after it meets the headrest, over
+    the cells and in those where the study's peak is 0 deg ('' when the matrix predates the split)."""
+    if not all(c in side.columns for c in SPLIT):
+        return ""
+    hit = side.dropna(subset=list(SPLIT))
+    if hit.empty:
+        return " The head meets the headrest in none of the cells."
+    share = 100.0 * hit["head_angle_after_contact"].sum() / max(hit["head_angle"].sum(), 1e-9)
+    text = (f" Of the extension, the head gains {_span(hit['head_angle_after_contact'])} deg after it meets the "
+            f"headrest ({share:.0f} % of the peaks summed over the {len(hit)} cells with contact; "
+            "{tab:extension_split}).")
+    if "head_angle_study" in hit.columns:
+        zero = hit[hit["head_angle_study"] <= 0.0]
+        if len(zero):
+            text += (f" In the cells where the study's peak is 0 deg (tests {_tests(zero['test'])}) the head meets the "
+                     f"headrest here with {_span(zero['head_angle_at_contact'])} deg and gains "
+                     f"{_span(zero['head_angle_after_contact'])} deg on it")
+            arrives_unextended = float(zero["head_angle_at_contact"].max()) <= 1.0
+            text += (": it arrives without extension, so what separates those cells from the study is what the head "
+                     "does on the headrest, not its travel to it." if arrives_unextended else ".")
+    return text
+
+
+def split_table(table: pd.DataFrame, factors) -> Table | None:
+    """Every cell's extension at the head's first headrest contact and after it (None before the split)."""
+    if not all(c in table.columns for c in SPLIT):
+        return None
+    cols = {"test": Col("Test", "int", width=4), **{f: Col(FACTOR_SHORT.get(f, f), width=6) for f in factors},
+            **({"headrest_contact_time": Col("First contact (ms)", "ms")} if "headrest_contact_time" in table.columns
+               else {}),
+            "head_angle_at_contact": Col("At contact (deg)", "deg", signed=True),
+            "head_angle_after_contact": Col("Gained after (deg)", "deg"), "head_angle": Col("Peak (deg)", "deg")}
+    if "head_angle_study" in table.columns:
+        cols["head_angle_study"] = Col("Study's peak (deg)", "deg")
+    return Table("extension_split", "The head-to-torso extension of every cell split at the head's first contact "
+                 "with the headrest: its value then (negative: the head arrives flexed) and what it gains after "
+                 "it, which add up to the peak; a dash: no contact.", table[list(cols)], cols, small=True)
+
+
 @section("matrix", lambda ctx: "The matrix against the study's Table 1" if ctx.study else "The matrix",
          stage="pipeline.matrix",
          about="the five criteria of every cell of the matrix, beside the study's Table 1 where the matrix is the "
@@ -835,7 +887,8 @@ def matrix_section(ctx: Context) -> list:
                       "does to a rank correlation of "
                       + ", ".join(f"{fmt(v, '2')[0]} ({CRIT_SHORT[c]})" for c, v in rho.items() if v is not None)
                       + f"; {n_agree} of the {len(CRITERIA) * len(FACTORS)} main effects have the study's sign "
-                      "({sec:effects}). Absolute values differ: the model is not tuned to the study's tests."),
+                      "({sec:effects}). Absolute values differ: the model is not tuned to the study's tests."
+                      + split_summary(side)),
             Table("matrix", "The 2⁴ matrix: this model beside the study's Table 1, cell by cell.", side, cols,
                   header_groups=groups, small=True),
             Figure("comparison", "This model against the study's Table 1, cell by cell (numbers: the test), one "
@@ -874,10 +927,10 @@ def identify_section(ctx: Context) -> list:
     written = "were written to conf/identified/study.yaml and every run of this report used them" if d["written"] \
         else "were not written to the configuration: the runs of this report use the hand-chosen values"
     out = [Paragraph(f"{len(par)} inputs that the study gives only as figures, or not at all, were fitted: "
-                     + ", ".join(par["name"]) + f" ({{tab:identified}}). The fit saw only tests "
+                     + ", ".join(par["name"]) + " ({tab:identified}). The fit saw only tests "
                      + ", ".join(map(str, d["fit_half"])) + " of the study's Table 1 (an even number of high "
                      "levels); tests " + ", ".join(map(str, d["held_out_half"])) + " were predicted without being "
-                     f"seen. Its objective, the squared differences of the five criteria and of the main effects "
+                     "seen. Its objective, the squared differences of the five criteria and of the main effects "
                      f"over the fitted half, scaled by the study's spread, fell from "
                      f"{fmt(d['objective_start'], '2')[0]} to {fmt(d['objective'], '2')[0]} in {d['evaluations']} "
                      f"evaluations. The fitted values {written}. The study's stated values (the two recliner "
@@ -1343,7 +1396,8 @@ def provenance_section(ctx: Context) -> list:
 
 
 @section("details", "Detailed tables", appendix=True, about="the detailed tables behind the sections: every neck "
-         "corridor check, and the times of today's criteria and the seatback rotation of every cell")
+         "corridor check, the times of today's criteria, the seatback rotation and the head's extension at and after "
+         "its headrest contact of every cell")
 def details_section(ctx: Context) -> list:
     out = []
     try:
@@ -1384,6 +1438,9 @@ def details_section(ctx: Context) -> list:
                       {"test": Col("Test", "int", width=4), **{c: Col(c.replace("elastic", "largest elastic part")
                                                                        .replace("seatback rotation", "largest rotation"),
                                                                        "1") for c in rot.columns[1:]}}, small=True)]
+    split = split_table(_side(ctx) if (ctx.matrix.is_study and ctx.study) else full, ctx.matrix.factors)
+    if split is not None:
+        out.append(split)
     if not out:
         raise NotRun("neither the neck checks nor the criteria columns are available")
     return out

@@ -603,3 +603,28 @@ def test_trends_of_another_matrix_are_not_reported(tmp_path):
     inputs["trends"] = tmp_path / "trends"
     doc = _make(inputs, tmp_path / "out")
     assert "rerun pipeline.trends after the matrix" in {s.id: s for s in doc.sections}["trends"].not_run
+
+
+def test_the_extension_split_at_headrest_contact_is_summed_up_and_tabled(tmp_path):
+    table = _study_table().astype({"head_angle": float})
+    table["head_angle_at_contact"] = (0.5 * table["head_angle"]).where(table["head_angle"] > 0, -1.0)
+    table["head_angle_after_contact"] = table["head_angle"] - table["head_angle_at_contact"].clip(lower=0.0)
+    table.loc[table["test"] == 16, ["head_angle_at_contact", "head_angle_after_contact", "headrest_contact_start"]] \
+        = None  # a cell whose head never meets the headrest
+    out = tmp_path / "out"
+    doc = _make(_inputs(tmp_path, table), out)
+    page = re.sub(r"\s+", " ", html.unescape((out / "report.html").read_text()).replace("\xa0", " "))
+    share = round(100 * table["head_angle_after_contact"].sum() / table["head_angle"][table["test"] != 16].sum())
+    assert (f"Of the extension, the head gains 0.0 to 22.5 deg after it meets the headrest ({share} % of the peaks "
+            "summed over the 15 cells with contact;") in page
+    assert ("In the cells where the study's peak is 0 deg (tests 1, 3, 4, 9 and 11) the head meets the headrest here "
+            "with -1.0 deg and gains 0.0 deg on it") in page
+    details = {s.id: s for s in doc.sections}["details"]
+    split = next(b for b in details.blocks if getattr(b, "id", "") == "extension_split")
+    assert len(split.data) == 16 and "head_angle_study" in split.data.columns
+    assert pdf_violations(out / "report.pdf") == []
+
+
+def test_a_matrix_without_the_split_reports_none(study):
+    page = (study / "report.html").read_text()
+    assert "Of the extension, the head gains" not in page and "split at the head's first contact" not in page
