@@ -3,7 +3,8 @@
 - head_angle: peak head-to-torso extension (deg), 0 when the head never extends relative to the torso;
   split at the head's first contact with the headrest into `head_angle_at_contact` (the head-to-torso angle
   then, extension positive, negative when the head meets the headrest flexed) and `head_angle_after_contact`
-  (the extension gained on the headrest: the largest extension from the contact on, less the extension at
+  (the extension gained after it: the largest extension from the contact on, on the headrest or after leaving
+  it, less the extension at
   contact, counted from 0 when the head arrives flexed; so head_angle = max(at contact, 0) + after contact when
   the peak comes after the contact); both None when the head never meets the headrest;
 - my_sup / my_inf: peak extension moment at the occipital condyle / at C7-T1 (N m): the largest -My (SAE J211);

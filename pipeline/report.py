@@ -827,12 +827,17 @@ def split_summary(side: pd.DataFrame) -> str:
     if "head_angle_study" in hit.columns:
         zero = hit[hit["head_angle_study"] <= 0.0]
         if len(zero):
-            text += (f" In the cells where the study's peak is 0 deg (tests {_tests(zero['test'])}) the head meets the "
+            which = f"test {_tests(zero['test'])}" if len(zero) == 1 else f"tests {_tests(zero['test'])}"
+            text += (f" Where the study's peak is 0 deg ({which}), the head meets the "
                      f"headrest here with {_span(zero['head_angle_at_contact'])} deg and gains "
-                     f"{_span(zero['head_angle_after_contact'])} deg on it")
-            arrives_unextended = float(zero["head_angle_at_contact"].max()) <= 1.0
-            text += (": it arrives without extension, so what separates those cells from the study is what the head "
-                     "does on the headrest, not its travel to it." if arrives_unextended else ".")
+                     f"{_span(zero['head_angle_after_contact'])} deg after it")
+            # what the head does on the headrest decides those cells when it arrives unextended and peaks while
+            # still in contact (a peak after the head has left the headrest is the rebound's)
+            on_it = float(zero["head_angle_at_contact"].max()) <= 1.0 and (
+                "headrest_contact_end" not in zero.columns or "head_angle_time" not in zero.columns
+                or bool((zero["head_angle_time"] <= zero["headrest_contact_end"]).all()))
+            text += (": it arrives without extension and peaks on the headrest, so what separates those cells from the "
+                     "study is what the head does on the headrest, not its travel to it." if on_it else ".")
     return text
 
 

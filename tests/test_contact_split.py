@@ -12,7 +12,7 @@ from models.indicators import contact_split
 T = np.linspace(0.0, 0.2, 201)
 
 
-def test_the_split_interpolates_at_contact_and_counts_the_extension_gained_on_the_headrest():
+def test_the_split_interpolates_at_contact_and_counts_the_extension_gained_after_it():
     angle = 100.0 * T  # 1 deg per 10 ms until 150 ms, then back down
     angle[T > 0.15] = 15.0 - 100.0 * (T[T > 0.15] - 0.15)
     s = contact_split(T, angle, 0.0805)
@@ -25,7 +25,7 @@ def test_a_head_arriving_flexed_counts_its_extension_from_zero():
     angle = np.minimum(angle, 9.0)
     s = contact_split(T, angle, 0.07)
     assert s["head_angle_at_contact"] == pytest.approx(-3.0)
-    assert s["head_angle_after_contact"] == pytest.approx(9.0)  # the peak, all of it gained on the headrest
+    assert s["head_angle_after_contact"] == pytest.approx(9.0)  # the peak, all of it gained after the contact
 
 
 def test_a_peak_before_the_contact_adds_nothing_after_it():

@@ -609,6 +609,7 @@ def test_the_extension_split_at_headrest_contact_is_summed_up_and_tabled(tmp_pat
     table = _study_table().astype({"head_angle": float})
     table["head_angle_at_contact"] = (0.5 * table["head_angle"]).where(table["head_angle"] > 0, -1.0)
     table["head_angle_after_contact"] = table["head_angle"] - table["head_angle_at_contact"].clip(lower=0.0)
+    table["head_angle_time"] = 0.1  # every peak while the head is on the headrest (contact ends at 0.15 s)
     table.loc[table["test"] == 16, ["head_angle_at_contact", "head_angle_after_contact", "headrest_contact_start"]] \
         = None  # a cell whose head never meets the headrest
     out = tmp_path / "out"
@@ -617,8 +618,8 @@ def test_the_extension_split_at_headrest_contact_is_summed_up_and_tabled(tmp_pat
     share = round(100 * table["head_angle_after_contact"].sum() / table["head_angle"][table["test"] != 16].sum())
     assert (f"Of the extension, the head gains 0.0 to 22.5 deg after it meets the headrest ({share} % of the peaks "
             "summed over the 15 cells with contact;") in page
-    assert ("In the cells where the study's peak is 0 deg (tests 1, 3, 4, 9 and 11) the head meets the headrest here "
-            "with -1.0 deg and gains 0.0 deg on it") in page
+    assert ("Where the study's peak is 0 deg (tests 1, 3, 4, 9 and 11), the head meets the headrest here "
+            "with -1.0 deg and gains 0.0 deg after it: it arrives without extension and peaks on the headrest") in page
     details = {s.id: s for s in doc.sections}["details"]
     split = next(b for b in details.blocks if getattr(b, "id", "") == "extension_split")
     assert len(split.data) == 16 and "head_angle_study" in split.data.columns
@@ -628,3 +629,17 @@ def test_the_extension_split_at_headrest_contact_is_summed_up_and_tabled(tmp_pat
 def test_a_matrix_without_the_split_reports_none(study):
     page = (study / "report.html").read_text()
     assert "Of the extension, the head gains" not in page and "split at the head's first contact" not in page
+
+
+def test_a_peak_after_the_head_has_left_the_headrest_is_not_called_the_headrest_s():
+    from pipeline.report import split_summary
+
+    side = pd.DataFrame({"test": [1, 2], "head_angle": [6.0, 20.0], "head_angle_study": [0.0, 8.0],
+                         "head_angle_at_contact": [-1.0, 5.0], "head_angle_after_contact": [6.0, 15.0],
+                         "headrest_contact_end": [0.15, 0.15], "head_angle_time": [0.10, 0.12]})
+    assert "peaks on the headrest" in split_summary(side)
+    side.loc[0, "head_angle_time"] = 0.18  # test 1 peaks in the rebound, after leaving the headrest
+    text = split_summary(side)
+    assert "peaks on the headrest" not in text and text.endswith("(test 1), the head meets the headrest here with "
+                                                                 "-1.0 deg and gains 6.0 deg after it.")
+    assert "gains 6.0 to 15.0 deg after it meets the headrest (81 % of the peaks summed over the 2 cells" in text
