@@ -2,13 +2,15 @@
 
 Key: the fully resolved simulation config as plain containers (occupant, neck, seatback, headrest, pulse,
 design, solver; a CSV pulse also by the digest of its file), plus a fingerprint of the model code (every
-`models/*.py`), so that a physics change invalidates every entry. joblib writes each entry atomically (temp file
+`models/*.py`, its syntax tree without docstrings and comments), so that a physics change invalidates every entry
+and a comment does not. joblib writes each entry atomically (temp file
 then rename), so two processes computing the same cell at once leave one valid entry; an entry that no longer
 loads is recomputed by joblib, and one that loads but fails its checksum is recomputed here. Settled states are
 cached beside the results and shared by runs that differ only in what the settling does not read (_simulate).
 """
 from __future__ import annotations
 
+import ast
 import hashlib
 import pickle
 from functools import lru_cache
@@ -21,12 +23,26 @@ SIM_KEYS = ("occupant", "neck", "seatback", "headrest", "pulse", "design", "solv
 MODELS = Path(__file__).resolve().parents[1] / "models"
 
 
-@lru_cache(maxsize=1)
-def code_fingerprint() -> str:
+def _code_only(source: bytes) -> str:
+    """A module's code as its syntax tree without docstrings (the parser drops comments): what runs, so that
+    editing a comment or a docstring keeps the cache and any change to the code does not."""
+    tree = ast.parse(source)
+    for node in ast.walk(tree):
+        body = getattr(node, "body", None)
+        if (isinstance(node, (ast.Module, ast.ClassDef, ast.FunctionDef, ast.AsyncFunctionDef)) and body
+                and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant)
+                and isinstance(body[0].value.value, str)):
+            node.body = body[1:] or [ast.Pass()]
+    return ast.dump(tree, include_attributes=False)
+
+
+@lru_cache(maxsize=4)
+def code_fingerprint(folder: Path = MODELS) -> str:
+    """The model code's fingerprint: every `models/*.py` by name and code (docstrings and comments left out)."""
     h = hashlib.sha256()
-    for f in sorted(MODELS.glob("*.py")):
+    for f in sorted(Path(folder).glob("*.py")):
         h.update(f.name.encode())
-        h.update(f.read_bytes())
+        h.update(_code_only(f.read_bytes()).encode())
     return h.hexdigest()[:16]
 
 

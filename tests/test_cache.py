@@ -33,6 +33,27 @@ def test_hit_after_compute_and_code_change_invalidates(tmp_path, monkeypatch):
     assert not hit
 
 
+def test_the_fingerprint_follows_the_code_not_its_comments_and_docstrings(tmp_path):
+    models = tmp_path / "models"
+    models.mkdir()
+    src = ('"""A law."""\nK = 2.0  # N/m\n\n\ndef load(x):\n    """Spring load."""\n    return K * x\n\n\n'
+           'class Law:\n    """A class."""\n\n    def f(self):\n        return "a string value"\n')
+    (models / "law.py").write_text(src)
+    base = cache_mod.code_fingerprint(models)
+    cases = {"comment": src.replace("# N/m", "# N per m, the law's slope"),
+             "docstrings": src.replace("A law.", "A linear law.").replace("Spring load.", "The load (N).")
+             .replace("A class.", "Another text."),
+             "a value": src.replace("K = 2.0", "K = 2.5"),
+             "a string the code returns": src.replace("a string value", "another value"),
+             "an operator": src.replace("K * x", "K + x")}
+    for what, text in cases.items():
+        folder = tmp_path / what.replace(" ", "_")
+        folder.mkdir()
+        (folder / "law.py").write_text(text)
+        same = cache_mod.code_fingerprint(folder) == base
+        assert same == (what in ("comment", "docstrings")), what
+
+
 def test_truncated_and_garbled_entries_are_recomputed(tmp_path):
     cfg = make_cfg(*SHORT)
     a, _ = cached_simulation(cfg, tmp_path)
