@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import ast
 import hashlib
+import os
 import pickle
 from functools import lru_cache
 from pathlib import Path
@@ -38,12 +39,34 @@ def _code_only(source: bytes) -> str:
 
 @lru_cache(maxsize=4)
 def code_fingerprint(folder: Path = MODELS) -> str:
-    """The model code's fingerprint: every `models/*.py` by name and code (docstrings and comments left out)."""
+    """The model code's fingerprint: every `models/*.py` by name and code (docstrings and comments left out).
+
+    Parsing the modules takes a few tenths of a second, so the fingerprint of each exact set of files (by their
+    bytes) is kept in the folder's __pycache__ beside Python's own compiled files; a folder that cannot be
+    written is parsed every time."""
+    files = [(f.name, f.read_bytes()) for f in sorted(Path(folder).glob("*.py"))]
+    raw = hashlib.sha256(b"".join(n.encode() + b"\0" + b + b"\0" for n, b in files)).hexdigest()[:32]
+    memo = Path(folder) / "__pycache__" / f"code-fingerprint-{raw}.txt"
+    try:
+        return memo.read_text().strip()
+    except OSError:
+        pass
     h = hashlib.sha256()
-    for f in sorted(Path(folder).glob("*.py")):
-        h.update(f.name.encode())
-        h.update(_code_only(f.read_bytes()).encode())
-    return h.hexdigest()[:16]
+    for name, data in files:
+        h.update(name.encode())
+        h.update(_code_only(data).encode())
+    digest = h.hexdigest()[:16]
+    try:
+        memo.parent.mkdir(exist_ok=True)
+        tmp = memo.with_name(f"{memo.name}.{os.getpid()}.tmp")
+        tmp.write_text(digest)
+        os.replace(tmp, memo)  # atomic: a process reading it sees all of it or nothing
+        for old in memo.parent.glob("code-fingerprint-*.txt"):  # earlier states of the code
+            if old != memo:
+                old.unlink(missing_ok=True)
+    except OSError:
+        pass
+    return digest
 
 
 def sim_config(cfg) -> dict:
