@@ -4,9 +4,9 @@
   split at the head's first contact with the headrest into `head_angle_at_contact` (the head-to-torso angle
   then, extension positive, negative when the head meets the headrest flexed) and `head_angle_after_contact`
   (the extension gained after it: the largest extension from the contact on, on the headrest or after leaving
-  it, less the extension at
-  contact, counted from 0 when the head arrives flexed; so head_angle = max(at contact, 0) + after contact when
-  the peak comes after the contact); both None when the head never meets the headrest;
+  it, less the extension at contact, counted from 0 when the head arrives flexed; so head_angle = max(at
+  contact, 0) + after contact when the peak comes after the contact); both None when the head never meets the
+  headrest;
 - my_sup / my_inf: peak extension moment at the occipital condyle / at C7-T1 (N m): the largest -My (SAE J211);
 - fx_sup / fx_inf: peak rear-impact shear at the occipital condyle / at C7-T1 (N): the largest +Fx (SAE J211,
   the neck pushing the head forward as the torso is driven under it).

@@ -48,7 +48,9 @@ def code_fingerprint(folder: Path = MODELS) -> str:
     raw = hashlib.sha256(b"".join(n.encode() + b"\0" + b + b"\0" for n, b in files)).hexdigest()[:32]
     memo = Path(folder) / "__pycache__" / f"code-fingerprint-{raw}.txt"
     try:
-        return memo.read_text().strip()
+        kept = memo.read_text().strip()
+        if len(kept) == 16 and all(c in "0123456789abcdef" for c in kept):
+            return kept
     except OSError:
         pass
     h = hashlib.sha256()

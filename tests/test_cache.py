@@ -52,6 +52,10 @@ def test_the_fingerprint_follows_the_code_not_its_comments_and_docstrings(tmp_pa
         (folder / "law.py").write_text(text)
         same = cache_mod.code_fingerprint(folder) == base
         assert same == (what in ("comment", "docstrings")), what
+    (memo,) = (models / "__pycache__").glob("code-fingerprint-*.txt")  # the parse is kept for these exact files
+    memo.write_text("garbled")
+    cache_mod.code_fingerprint.cache_clear()
+    assert cache_mod.code_fingerprint(models) == base  # a garbled record is parsed again, not trusted
 
 
 def test_truncated_and_garbled_entries_are_recomputed(tmp_path):
