@@ -803,10 +803,6 @@ def _side(ctx: Context) -> pd.DataFrame:
 SPLIT = ("head_angle_at_contact", "head_angle_after_contact")  # models/indicators.py contact_split
 
 
-def _tests(tests) -> str:
-    return _and([str(int(t)) for t in tests])
-
-
 def _span(v, digits: int = 1) -> str:
     lo, hi = float(np.min(v)), float(np.max(v))
     return f"{lo:.{digits}f}" if round(lo, digits) == round(hi, digits) else f"{lo:.{digits}f} to {hi:.{digits}f}"
@@ -827,7 +823,7 @@ def split_summary(side: pd.DataFrame) -> str:
     if "head_angle_study" in hit.columns:
         zero = hit[hit["head_angle_study"] <= 0.0]
         if len(zero):
-            which = f"test {_tests(zero['test'])}" if len(zero) == 1 else f"tests {_tests(zero['test'])}"
+            which = ("test " if len(zero) == 1 else "tests ") + _and([str(int(t)) for t in zero["test"]])
             text += (f" Where the study's peak is 0 deg ({which}), the head meets the "
                      f"headrest here with {_span(zero['head_angle_at_contact'])} deg and gains "
                      f"{_span(zero['head_angle_after_contact'])} deg after it")
