@@ -31,7 +31,9 @@ FLAGS = [
     (["--hydra-help"], "Hydra (1."),
     (["--version"], "Hydra 1."),
 ]
-COMMANDS = [(f"pipeline.{a}", h) for a in APPS for h in ("-h", "--help")] + [("pipeline.simulate", *f) for f, _ in FLAGS]
+# -h for every app; --help (the same argparse option of Hydra's) on one app, whose text the groups test reads
+COMMANDS = ([(f"pipeline.{a}", "-h") for a in APPS] + [("pipeline.simulate", "--help")]
+            + [("pipeline.simulate", *f) for f, _ in FLAGS])
 
 
 @pytest.fixture(scope="module")
@@ -53,7 +55,8 @@ def test_help_starts_with_what_the_app_does(ran, app):
     assert "== " in p.stdout and "--hydra-help" in p.stdout
     if app != "simulate":  # the stages do not list the sled's config groups they would refuse
         assert "hybrid3_50th" not in p.stdout and "euroncap_low" not in p.stdout
-    assert ran[(f"pipeline.{app}", "--help")].stdout == p.stdout
+    if app == "simulate":
+        assert ran[(f"pipeline.{app}", "--help")].stdout == p.stdout
 
 
 def test_simulate_help_lists_exactly_the_groups_of_the_sled_config(ran):

@@ -36,23 +36,50 @@ CRITERIA = dict(nic=17.5, oc_fx_max=110.0, oc_fz_max=555.0, nkm=0.3, nkm_mode="n
                 oc_fz_max_time=0.1, recliner_rotation_max=12.0, recliner_elastic_max=4.0, recliner_plastic_final=8.0)
 
 
+_FIGURES: dict = {}  # figure name -> the first file drawn for it, per suffix (the same drawing every time)
+
+
 def _stage_figures(folder: Path, names, svg=False):
-    """Figures as the stages draw them: wide (wider than the page at their size), PNG at 80 dpi, SVG too."""
+    """Figures as the stages draw them: wide (wider than the page at their size), PNG at 80 dpi, SVG too. A
+    figure this file's tests drew before is copied."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     for n in names:
+        done = [_FIGURES.get((n, s)) for s in ([".png", ".svg"] if svg else [".png"])]
+        if all(f is not None and f.is_file() for f in done):
+            for f in done:
+                shutil.copyfile(f, folder / f"{n}{f.suffix}")
+            continue
         fig, axes = plt.subplots(1, 4, figsize=(18, 4))
         for a in axes:
             a.plot([0, 1, 2], [0, 3, 1], label="a curve")
             a.set_title(n)
             a.legend()
         fig.savefig(folder / f"{n}.png", dpi=80)
+        _FIGURES[n, ".png"] = folder / f"{n}.png"
         if svg:
             fig.savefig(folder / f"{n}.svg")
+            _FIGURES[n, ".svg"] = folder / f"{n}.svg"
         plt.close(fig)
+
+
+_ANOVA: dict = {}  # the table's bytes -> the first ANOVA folder written for them (the tests of this file share it)
+
+
+def _anova(table: Path, out: Path) -> None:
+    """The ANOVA stage's outputs for a table (pipeline.anova.write_outputs), copied when an earlier test of this
+    file wrote them for the same table: its figures take some seconds, and most tests feed the study's Table 1."""
+    from pipeline.anova import load_matrix, write_outputs
+
+    key = table.read_bytes()
+    if key in _ANOVA and _ANOVA[key].is_dir():
+        shutil.copytree(_ANOVA[key], out)
+        return
+    write_outputs(load_matrix(table), out)
+    _ANOVA[key] = out
 
 
 def _inputs(tmp: Path, table: pd.DataFrame, anova=True, validation=True) -> dict:
@@ -61,9 +88,7 @@ def _inputs(tmp: Path, table: pd.DataFrame, anova=True, validation=True) -> dict
     table.to_csv(tmp / "matrix" / "table1.csv", index=False)
     inputs = {"matrix": tmp / "matrix", "anova": tmp / "anova", "neck": tmp / "neck", "sled": tmp / "sled"}
     if anova:
-        from pipeline.anova import load_matrix, write_outputs
-
-        write_outputs(load_matrix(tmp / "matrix" / "table1.csv"), tmp / "anova")
+        _anova(tmp / "matrix" / "table1.csv", tmp / "anova")
     if validation:
         neck, sled = tmp / "neck", tmp / "sled"
         neck.mkdir()

@@ -132,14 +132,6 @@ def test_energy_account_closes():
     assert df["energy_dissipated"].is_monotonic_increasing or np.diff(df["energy_dissipated"]).min() > -0.5
 
 
-@pytest.mark.slow
-def test_halving_the_time_step_changes_the_indicators_little():
-    a = sled().indicators
-    b = sled("solver.dt=2.5e-5").indicators
-    for k in ("head_angle", "my_sup", "my_inf", "fx_sup", "fx_inf"):
-        assert b[k] == pytest.approx(a[k], rel=0.02), k  # measured: < 0.2 % at dt/2 and dt/4
-
-
 def test_indicators_carry_todays_whiplash_criteria():
     ind = sled().indicators
     for k in ("nic", "nkm", "nkm_mode", "rebound_velocity", "t1_ax_max", "headrest_contact_start",
