@@ -68,6 +68,26 @@ def test_the_digest_changes_with_a_file_and_not_with_python_caches(tmp_path, mon
     assert inputs.digest("sled_inputs") != before
 
 
+def _reuse_compiled_kernel(repo):
+    """Numba's cache of this tree's compiled step, copied into the clone: numba keeps a compiled function while its
+    source file's size and modification time are the ones it was compiled from, so the clone's model files get this
+    tree's times where their text is the same. The clone then runs the kernel instead of compiling it again (a
+    minute on a slow 2-core machine), and the test times dvc, not the compiler."""
+    import os
+
+    cache = ROOT / "models" / "__pycache__"
+    if not cache.is_dir():
+        return
+    (repo / "models" / "__pycache__").mkdir(exist_ok=True)
+    for f in [*cache.glob("*.nbi"), *cache.glob("*.nbc")]:
+        shutil.copy2(f, repo / "models" / "__pycache__" / f.name)
+    for src in (ROOT / "models").glob("*.py"):
+        dst = repo / "models" / src.name
+        if dst.exists() and dst.read_bytes() == src.read_bytes():
+            st = src.stat()
+            os.utime(dst, ns=(st.st_atime_ns, st.st_mtime_ns))
+
+
 @pytest.mark.skipif(not shutil.which("dvc") or not shutil.which("git"), reason="dvc or git not installed")
 def test_dvc_exp_run_with_set_param_and_exp_show_on_a_committed_clone(tmp_path):
     """`dvc exp run -S` on the matrix's params (two short cells), then `dvc exp show` has the experiment with its
@@ -79,6 +99,7 @@ def test_dvc_exp_run_with_set_param_and_exp_show_on_a_committed_clone(tmp_path):
 
     repo = tmp_path / "repo"
     subprocess.run(["git", "clone", "-q", str(ROOT), str(repo)], check=True, capture_output=True, timeout=120)
+    _reuse_compiled_kernel(repo)
     for k, v in (("user.name", "test"), ("user.email", "test@example.com")):
         subprocess.run(["git", "config", k, v], cwd=repo, check=True)
     env = dict(os.environ, DVC_NO_ANALYTICS="1", PYTHONPATH=str(repo))
