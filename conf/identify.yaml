@@ -81,6 +81,10 @@ search:
 write: false         # true: write conf/identified/study.yaml when the fit improves on the start and the component
                      # rigs still pass
 rig_tolerance: 0.05  # relative error a component rig may show against its configured curve for the write
+rigs:                # the write check's component rigs: validate_sled's (conf/validate_sled.yaml, rigs), but where
+  max_load: null     # a value is given here (a short test: rigs.max_load=1000 rigs.speed=0.05)
+  speed: null
+  dt: null
 target: conf/identified/study.yaml   # where write=true puts the fitted values (relative to the repository)
 matrix: matrix       # the matrix config whose fixed (and extra) overrides, launcher and n_jobs the cells use
 extra: []            # more overrides for every cell, after the matrix's (e.g. extra=['cache.dir=/scratch/c'])

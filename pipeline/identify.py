@@ -82,6 +82,9 @@ def check(cfg, ctx) -> None:
             raise Refusal(f"search.{k} = {s[k]}: accepted: a whole number >= 0")
     if s.initial + s.local < 1:
         raise Refusal("search: initial + local = 0; accepted: at least one evaluation")
+    for k, x in cfg.rigs.items():
+        if x is not None and (isinstance(x, bool) or not isinstance(x, (int, float)) or not x > 0):
+            raise Refusal(f"rigs.{k} = {x}: accepted: a positive number, or null for the validate_sled stage's")
     ref = Path(cfg.reference) if cfg.reference else study.REFERENCE
     if not (ref / "paper_table1.csv").is_file():
         raise Refusal(f"reference = {ref}: no paper_table1.csv there (the study's Table 1)", "input")
@@ -175,7 +178,8 @@ def identify(cfg: DictConfig) -> None:
               for n, v, s, a, b, u, k, lg, x in zip(space.names, best_vals, space.values(x0), space.lo, space.hi,
                                                     space.units, space.keys, space.log, pos)}
     improved = j_best < j_start
-    rigs_ok, rig_rows = _rigs(fixed, space, best_vals, float(cfg.rig_tolerance)) if cfg.write else (None, [])
+    rigs_ok, rig_rows = (_rigs(fixed, space, best_vals, float(cfg.rig_tolerance), cfg.rigs) if cfg.write
+                         else (None, []))
     metrics = {"fit_half": list(fit_cells), "held_out_half": list(held), "objective_start": j_start,
                "objective": j_best, "improved": improved, "evaluations": len(evals), "parameters": fitted,
                "bounds_hit": bounds_hit, "near_bounds": near_bounds, "scores": scores, "scores_start": scores_start,
@@ -219,8 +223,9 @@ def headline(m: dict) -> dict:
     return out
 
 
-def _rigs(fixed, space, vals, tol) -> tuple[bool, list]:
-    """The component rigs of both seatback models at the fitted values, against their configured curves."""
+def _rigs(fixed, space, vals, tol, settings) -> tuple[bool, list]:
+    """The component rigs of both seatback models at the fitted values, against their configured curves; the
+    rigs as the validate_sled stage runs them, with `settings` (max_load, speed, dt) in place of its own."""
     from hydra import compose
 
     from models import rigs
@@ -228,12 +233,13 @@ def _rigs(fixed, space, vals, tol) -> tuple[bool, list]:
     from models.schema import validate
 
     vc = compose("validate_sled")
+    rc = OmegaConf.merge(vc.rigs, {k: v for k, v in settings.items() if v is not None})
     rows = []
     for model in ("global", "advanced"):
         cfg = compose("config", overrides=fixed + ["identified=none", f"seatback={model}"] + space.overrides(vals))
         validate(cfg)
         scene = Scene(cfg)
-        r, _ = rigs.components(scene, vc.rigs)
+        r, _ = rigs.components(scene, rc)
         rows += r
     return all(r["rel_error"] <= tol for r in rows), rows
 

@@ -70,6 +70,7 @@ def _run(*args, **kw):
     (["parameters.k_lower.bounds=[2.0,0.25]"], "parameters.k_lower.bounds"),
     (["fit=all"], "fit = all"),
     (["search.initial=0", "search.local=0"], "search"),
+    (["rigs.speed=0"], "rigs.speed = 0"),
 ])
 def test_bad_input_is_refused_in_one_line(tmp_path, args, expect):
     assert_refused(_run(*args, f"output_dir={tmp_path / 'out'}"), expect, tmp_path / "out")
@@ -83,6 +84,7 @@ def test_a_short_identification_fits_one_half_and_scores_both(tmp_path):
     drop = [f"~parameters.{n}" for n in ("seat_foam", "foam_loss", "k_lower", "headrest_support",
                                          "recliner_stiffness", "frame_unloading")]
     p = _run(*drop, "search.initial=1", "search.local=2", "write=true", "rig_tolerance=1.0",
+             "rigs.max_load=1000", "rigs.speed=0.05",
              f"output_dir={out}", f"target={target}",
              f"extra=['solver.duration=0.03','solver.settle_time=0.1','solver.settle_speed=100','cache.dir={tmp_path / 'c'}']")
     assert p.returncode == 0, p.stderr[-3000:]
@@ -103,6 +105,8 @@ def test_a_short_identification_fits_one_half_and_scores_both(tmp_path):
     table = pd.read_csv(out / "table.csv")
     assert sorted(table["test"]) == list(range(1, 17))
     assert set(table.loc[table["test"].isin(study.HALF_ODD), "half"]) == {"held-out"}
+    assert {r["rig"] for r in m["rigs"]} >= {"upper_seatback", "lower_seatback", "recliner"}  # the write's check ran
+    assert max(r["peak"] for r in m["rigs"] if r["rig"] == "upper_seatback") < 1500  # at rigs.max_load, not 4000
     if m["written"]:  # improved: the values at their keys, the record in the header
         assert json.loads(target.with_suffix(".json").read_text())["objective"] == m["objective"]
         text = target.read_text()
