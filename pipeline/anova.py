@@ -96,8 +96,12 @@ def plot_interactions(df: pd.DataFrame, path: Path) -> None:
 
     factors = design_of(df)
     pairs = list(itertools.combinations(factors, 2))
-    fig, axes = plt.subplots(len(CRITERIA), max(len(pairs), 1), figsize=(3 * max(len(pairs), 1), 2.6 * len(CRITERIA)),
-                             constrained_layout=True, squeeze=False)
+    w, h = 3 * max(len(pairs), 1), 2.6 * len(CRITERIA)
+    # fixed margins in inches (constrained layout measured every panel's text: 11 of the 25 s of a five-factor
+    # table's figure of 50 panels)
+    fig, axes = plt.subplots(len(CRITERIA), max(len(pairs), 1), figsize=(w, h), squeeze=False,
+                             gridspec_kw={"left": 0.75 / w, "right": 1 - 0.15 / w, "bottom": 0.5 / h,
+                                          "top": 1 - 0.65 / h, "wspace": 0.35, "hspace": 0.55})
     for i, c in enumerate(CRITERIA):
         for j, (a, b) in enumerate(pairs):
             ax = axes[i, j]
