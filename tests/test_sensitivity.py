@@ -263,6 +263,9 @@ def test_bad_input_is_one_line_and_exit_2(args, names, capsys, tmp_path, monkeyp
 # ----------------------------------------------------------------------------- sled runs
 SMALL_SPACE = {"d": {"keys": ["design.d_x.distance"], "bounds": [0.03, 0.11]},  # the settling is shared by
                "dv": {"keys": ["pulse.delta_v_kmh"], "bounds": [12.0, 18.0]}}  # these runs
+# the small space's runs end at 120 ms, past the pulse and the head's contact: what these tests check is the
+# sampling and the cache, not the rebound
+SHORT = "'solver.duration=0.12'"
 SMALL = [
          "outputs=[my_inf,nic]", "ratings.criteria=[nic,nkm]", "surface.kind=poly", "maps.grid=5",
          "method.bootstrap=50", "n_jobs=2"]
@@ -270,8 +273,8 @@ SMALL = [
 
 def test_rerun_computes_nothing_and_a_larger_n_runs_only_its_new_points(tmp_path):
     out, cache = tmp_path / "sens", tmp_path / "cache"
-    args = _space(tmp_path, "small", SMALL_SPACE) + SMALL + [f"output_dir={out}", f"extra=['cache.dir={cache}']",
-                                                           f"hydra.run.dir={tmp_path / 'h'}"]
+    args = _space(tmp_path, "small", SMALL_SPACE) + SMALL + [
+        f"output_dir={out}", f"extra=[{SHORT},'cache.dir={cache}']", f"hydra.run.dir={tmp_path / 'h'}"]
     p = _cli(args + ["method.n=2"])
     m1 = json.loads((out / "details.json").read_text())
     first = pd.read_csv(out / "samples.csv")
@@ -300,8 +303,9 @@ def test_sled_confidence_intervals_shrink_as_n_grows(tmp_path):
     """Sobol indices of the sled: the intervals at N = 16 are narrower than at N = 4 (whose runs the larger
     sample reuses)."""
     out, cache = tmp_path / "sens", tmp_path / "cache"
-    args = _space(tmp_path, "small", SMALL_SPACE) + SMALL + ["method.name=sobol", f"output_dir={out}", f"extra=['cache.dir={cache}']",
-                    "outputs=[head_angle,my_inf,fx_inf,my_sup,fx_sup,nic]", f"hydra.run.dir={tmp_path / 'h'}"]
+    args = _space(tmp_path, "small", SMALL_SPACE) + SMALL + [
+        "method.name=sobol", f"output_dir={out}", f"extra=[{SHORT},'cache.dir={cache}']",
+        "outputs=[head_angle,my_inf,fx_inf,my_sup,fx_sup,nic]", f"hydra.run.dir={tmp_path / 'h'}"]
     width = {}
     for n in (4, 16):
         _cli(args + [f"method.n={n}"])
