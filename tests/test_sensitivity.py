@@ -322,9 +322,11 @@ def test_sled_confidence_intervals_shrink_as_n_grows(tmp_path):
 def test_morris_ranking_agrees_with_the_variance_analysis(tmp_path):
     """The study's four factors as continuous parameters over their two levels (conf/space/study.yaml, the
     k_lower blend between its curves): for each of the five indicators, Morris mu* ranks the factors as the
-    variance analysis (pipeline.anova) of this model's own 2^4 matrix ranks their main effects (F)."""
+    variance analysis (pipeline.anova) of this model's own 2^4 matrix ranks their main effects (F). Both see the
+    same runs ended at 150 ms, past the pulse, the head's contact and the peaks of the study's criteria: the two
+    methods are compared on one model, not the model with the study."""
     cache = tmp_path / "cache"
-    extra = f"extra=['cache.dir={cache}']"
+    extra = f"extra=['cache.dir={cache}','solver.duration=0.15']"
     r = subprocess.run([sys.executable, "-m", "pipeline.matrix", f"output_dir={tmp_path / 'matrix'}", extra,
                         f"hydra.run.dir={tmp_path / 'hm'}"], cwd=ROOT, env=_env(), capture_output=True, text=True,
                        timeout=900)
