@@ -10,4 +10,5 @@ rigs:
   max_load: 4000.0              # N, seatback part rigs push until the configured law carries this
   speed: 0.02                   # m/s impactor (quasi-static: the parts' inertia and damping stay small)
   dt: 2.5e-4                    # s
+n_jobs: -1                      # joblib workers for the rigs and the sled runs (-1: every core)
 output_dir: outputs/validation/sled

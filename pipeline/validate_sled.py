@@ -128,6 +128,9 @@ def check(vc, ctx) -> None:
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v <= 100:
             raise Refusal(f"severities_kmh[{i}] = {v}: a velocity change in km/h is expected, in (0, 100]")
     fixed = check_overrides("fixed", vc.fixed, ctx)
+    n = vc.n_jobs
+    if isinstance(n, bool) or not isinstance(n, int) or n == 0 or n < -1:
+        raise Refusal(f"n_jobs = {n}: accepted: a whole number of workers >= 1, or -1 for every core")
     for k in ("max_load", "speed", "dt"):
         x = vc.rigs[k]
         if isinstance(x, bool) or not isinstance(x, (int, float)) or not x > 0:
@@ -139,23 +142,46 @@ def check(vc, ctx) -> None:
                       where=where)
 
 
+def _rigs(cfg, rig_settings) -> tuple[list, dict]:
+    """One seatback model's component rigs (a joblib job)."""
+    scene = Scene(cfg)
+    try:
+        return rigs.components(scene, rig_settings)
+    finally:
+        scene.close()
+
+
+def _sled_run(cfg) -> tuple[pd.DataFrame, dict]:
+    """One prechecked sled run through the result cache (a joblib job): its channels and indicators."""
+    from pipeline.cache import simulation
+
+    payload, _ = simulation(cfg, cfg.cache.dir, enabled=cfg.cache.enabled)
+    return payload["channels"], payload["indicators"]
+
+
 @stage("validate_sled", check=check)
 def main(vc: DictConfig) -> None:
     from models.schema import validate
-    from pipeline.cache import simulation
+
+    from joblib import Parallel, delayed
 
     out = Path(vc.output_dir)
     try:
         with atomic_output(out) as tmp:
             comp, all_curves, sled_rows = [], {}, []
-            for model in vc.models:
-                cfg = compose("config", overrides=[f"seatback={model}", *vc.fixed])
+            rig_cfgs = [compose("config", overrides=[f"seatback={model}", *vc.fixed]) for model in vc.models]
+            for cfg in rig_cfgs:
                 validate(cfg)  # the rigs' config (the precheck validated the sled runs')
-                scene = Scene(cfg)
-                rows, curves = rigs.components(scene, vc.rigs)
-                scene.close()
+            runs = [(v, model) for v in vc.severities_kmh for model in vc.models]
+            sim_cfgs = [compose("config", overrides=[f"seatback={model}", f"pulse.delta_v_kmh={v}", *vc.fixed])
+                        for v, model in runs]
+            # the rigs of each model and every sled run, side by side on joblib's workers (n_jobs)
+            done = Parallel(n_jobs=int(vc.n_jobs))(
+                [delayed(_rigs)(cfg, vc.rigs) for cfg in rig_cfgs] + [delayed(_sled_run)(cfg) for cfg in sim_cfgs])
+            for model, (rows, curves) in zip(vc.models, done[:len(rig_cfgs)]):
                 comp += rows
                 all_curves[model] = curves
+            sled_runs = dict(zip(runs, done[len(rig_cfgs):]))
             pd.DataFrame(comp).to_csv(tmp / "components.csv", index=False)
             _components_figure(all_curves, tmp / "components.png")
             # metrics.json: the headline numbers (the largest relative rig error of each model, each model's head
@@ -165,10 +191,9 @@ def main(vc: DictConfig) -> None:
             for v in vc.severities_kmh:
                 results = {}
                 for model in vc.models:
-                    cfg = compose("config", overrides=[f"seatback={model}", f"pulse.delta_v_kmh={v}", *vc.fixed])
-                    payload, _ = simulation(cfg, cfg.cache.dir, enabled=cfg.cache.enabled)  # prechecked
-                    results[model] = with_totals(payload["channels"])
-                    metrics["head_angle"][f"{model}_{v:g}kmh"] = payload["indicators"]["head_angle"]
+                    channels, indicators = sled_runs[(v, model)]
+                    results[model] = with_totals(channels)
+                    metrics["head_angle"][f"{model}_{v:g}kmh"] = indicators["head_angle"]
                 sled_rows += sled(results, v, tmp / f"sled_{v:g}kmh.png")
             pd.DataFrame(sled_rows).to_csv(tmp / "sled_comparison.csv", index=False)
             (tmp / "metrics.json").write_text(json.dumps(metrics, indent=1))
