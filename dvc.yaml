@@ -69,6 +69,7 @@ stages:
     cmd: python -m pipeline.validate_neck
     deps:
       - pipeline/validate_neck.py
+      - pipeline/cache.py              # the mini-sled's runs go through the result cache
       - outputs/sled_inputs.json       # the sled model's code and config (stage sled_inputs)
     params:
       - conf/validate_neck.yaml:

@@ -17,6 +17,7 @@ calibration:
   #   160 deg).
   rom_bounds_deg: [8.0, 20.0]
 output_dir: outputs/validation/neck
+n_jobs: -1               # joblib workers for the mini-sled's sled runs (-1: every core)
 rig:
   dt: 5.0e-5              # s (see models/neck_rigs.run)
   settle_time: 0.3        # s under gravity before the pulse

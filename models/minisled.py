@@ -55,19 +55,23 @@ def separation(by_mode: dict) -> dict:
     return s
 
 
-def run(compose_cfg, necks, modes=MODES, overrides=()) -> tuple[dict, dict, dict]:
-    """Run every (neck, mode) test. compose_cfg(list of overrides) -> a composed, validated sled config.
-
-    Returns (channels[neck][mode], peaks[neck][mode], separation[neck])."""
+def _one_by_one(cfgs) -> list:
     from .scene import Scene
 
-    ch, pk, sep = {}, {}, {}
+    return [Scene(cfg).run().channels for cfg in cfgs]
+
+
+def run(compose_cfg, necks, modes=MODES, overrides=(), runs=_one_by_one) -> tuple[dict, dict, dict]:
+    """Run every (neck, mode) test. compose_cfg(list of overrides) -> a composed, validated sled config;
+    runs(list of configs) -> their channels, in order (one after the other here; a stage may run them side by side).
+
+    Returns (channels[neck][mode], peaks[neck][mode], separation[neck])."""
+    tests = [(neck, mode) for neck in necks for mode in modes]
+    channels = runs([compose_cfg([*overrides, f"neck={neck}", f"headrest={mode}"]) for neck, mode in tests])
+    ch, pk, sep = {neck: {} for neck in necks}, {neck: {} for neck in necks}, {}
+    for (neck, mode), df in zip(tests, channels):
+        ch[neck][mode] = df
+        pk[neck][mode] = peaks(df)
     for neck in necks:
-        ch[neck], pk[neck] = {}, {}
-        for mode in modes:
-            cfg = compose_cfg([*overrides, f"neck={neck}", f"headrest={mode}"])
-            res = Scene(cfg).run()
-            ch[neck][mode] = res.channels
-            pk[neck][mode] = peaks(res.channels)
         sep[neck] = separation(pk[neck])
     return ch, pk, sep

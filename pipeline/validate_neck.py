@@ -234,6 +234,14 @@ def run_variant(variant: str, vc, kw) -> tuple[list, dict, dict]:
     return rows, curves, metrics
 
 
+def _sled_channels(cfg) -> pd.DataFrame:
+    """One mini-sled test (a joblib job): its channels, through the result cache."""
+    from pipeline.cache import simulation
+
+    payload, _ = simulation(cfg, cfg.cache.dir, enabled=cfg.cache.enabled)
+    return payload["channels"]
+
+
 def run_minisled(vc) -> tuple[list, dict, dict, pd.DataFrame]:
     """The mini-sled headrest-sensitivity tests: table rows (each measure's separation, RID neck minus Hybrid III
     neck, > 0 where the RID neck separates the headrests better: the study's finding), channels, metrics and the
@@ -245,7 +253,12 @@ def run_minisled(vc) -> tuple[list, dict, dict, pd.DataFrame]:
         validate(cfg)
         return cfg
 
-    ch, pk, sep = ms.run(compose_cfg, list(mc.necks), tuple(mc.modes), tuple(mc.overrides))
+    def runs(cfgs):  # side by side on joblib's workers, through the result cache
+        from joblib import Parallel, delayed
+
+        return Parallel(n_jobs=int(vc.n_jobs))(delayed(_sled_channels)(cfg) for cfg in cfgs)
+
+    ch, pk, sep = ms.run(compose_cfg, list(mc.necks), tuple(mc.modes), tuple(mc.overrides), runs=runs)
     peaks = pd.DataFrame([{"neck": n, "headrest": m, **pk[n][m]} for n in pk for m in pk[n]])
     rows = []
     if "rid3" in sep and "hybrid3" in sep:
@@ -257,7 +270,7 @@ def run_minisled(vc) -> tuple[list, dict, dict, pd.DataFrame]:
                "finding_reproduced": _reproduced(sep), "alternatives": {}}
     # the same tests on other seats (minisled.alternatives): how far the finding rests on the assumed seat
     for name, extra in (mc.get("alternatives") or {}).items():
-        _, pk_a, sep_a = ms.run(compose_cfg, list(mc.necks), tuple(mc.modes), (*mc.overrides, *extra))
+        _, pk_a, sep_a = ms.run(compose_cfg, list(mc.necks), tuple(mc.modes), (*mc.overrides, *extra), runs=runs)
         metrics["alternatives"][str(name)] = {"overrides": [str(o) for o in extra], "peaks": pk_a,
                                               "separation": sep_a, "finding_reproduced": _reproduced(sep_a)}
     return rows, ch, metrics, peaks
@@ -490,6 +503,9 @@ def check(vc, ctx) -> None:
     for v in variants:
         check_sim(ctx.compose("config", [f"neck={v}", f"solver.dt={float(vc.rig.dt)}"], where=f"variants: {v}: "),
                   where=f"variants: {v}: ")
+    n = vc.n_jobs
+    if isinstance(n, bool) or not isinstance(n, int) or n == 0 or n < -1:
+        raise Refusal(f"n_jobs = {n}: accepted: a whole number of workers >= 1, or -1 for every core")
     mc = vc.get("minisled")
     if mc and mc.necks:
         for i, n in enumerate(check_list("minisled.necks", mc.necks, "neck options", allow_empty=True)):

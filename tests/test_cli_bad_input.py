@@ -94,6 +94,7 @@ CASES = [  # (id, app, arguments, what the one line must name)
     ("unknown variant", "validate_neck", ["variants=[rid4]"], "variants[0] = rid4"),
     ("variants as a single value", "validate_neck", ["variants=rid3"], "variants"),
     ("misspelled key", "validate_neck", ["+variant=[rid3]"], "variant"),
+    ("workers not a number", "validate_neck", ["n_jobs=two"], "n_jobs = two"),
     ("unknown mini-sled headrest", "validate_neck", ["minisled.modes=[prod]"], "minisled.modes"),
     ("unknown mini-sled neck", "validate_neck", ["minisled.necks=[rid4]"], "minisled.necks"),
     ("mini-sled seat out of range", "validate_neck", ["minisled.alternatives.rigid_seat=['seatback.recliner_stiffness=-1']"],
@@ -108,6 +109,7 @@ CASES = [  # (id, app, arguments, what the one line must name)
     ("unquoted fixed list", "validate_sled", ["fixed=[neck=rid3]"], "quoted"),
     ("fixed pulse.path without pulse=csv", "validate_sled", ["fixed=['pulse.path=/x.csv']"], "pulse=csv"),
     ("misspelled rig key", "validate_sled", ["+rigs.speeed=0.01"], "rigs.speeed"),
+    ("no workers", "validate_sled", ["n_jobs=0"], "n_jobs = 0"),
     ("unwritable output_dir", "validate_sled", ["output_dir=/proc/sled"], "output_dir"),
     # --- report (inputs folders of the stages, output_dir)
     ("missing matrix folder", "report", ["inputs.matrix={f}/nope"], "inputs.matrix"),
