@@ -21,6 +21,7 @@ template: |
     search.initial=32         Sobol points (one sweep), search.local=48 Nelder-Mead evaluations, search.seed=1
     write=false               true: write conf/identified/study.yaml
     rig_tolerance=0.05        relative error a component rig may show for the write
+    rigs.max_load=null rigs.speed=null rigs.dt=null   the write check's rigs (null: validate_sled's)
     output_dir=outputs/identify
 
   ${hydra.help.footer}

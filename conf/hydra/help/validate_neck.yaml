@@ -19,6 +19,7 @@ template: |
     tune_hybrid3=false    true: rerun the Hybrid III neck tuning (rewrites conf/neck/hybrid3.yaml if it passes)
     rig.dt, rig.settle_time          the rigs' step and settling
     minisled.necks=[hybrid3,rid3] minisled.modes=[production,locked,rigid] minisled.duration=0.25
+    n_jobs=-1                 joblib workers for the mini-sled's sled runs (-1: every core)
     output_dir=outputs/validation/neck
 
   ${hydra.help.footer}

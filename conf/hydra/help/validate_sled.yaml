@@ -17,6 +17,7 @@ template: |
     severities_kmh=[15.0,10.0]    velocity changes of the sled runs (the study's pulse shape)
     fixed=[override,...]          overrides of every rig and sled run (e.g. "fixed=['neck=biofidelic']")
     rigs.max_load=4000 rigs.speed=0.02 rigs.dt=2.5e-4
+    n_jobs=-1                     joblib workers for the rigs and sled runs (-1: every core)
     output_dir=outputs/validation/sled
 
   ${hydra.help.footer}
