@@ -544,6 +544,15 @@ def check_list(key: str, value, what: str = "values", allow_empty=False) -> list
     return list(value)
 
 
+def check_n_jobs(value, key: str = "n_jobs", null: str = "") -> None:
+    """joblib's worker count: a whole number other than 0 (-1 every core); None too where `null` says what it means."""
+    if null and value is None:
+        return
+    if isinstance(value, bool) or not isinstance(value, int) or value == 0:
+        raise Refusal(f"{key} = {value}: a whole number of joblib workers is expected (-1: every core, 2: two ...)"
+                      + (f", or null ({null})" if null else ""))
+
+
 def check_file(key: str, path, what: str = "file") -> Path:
     p = Path(str(path))
     if not p.is_file():

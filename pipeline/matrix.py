@@ -37,7 +37,8 @@ from omegaconf import DictConfig, ListConfig, OmegaConf
 import models.schema  # noqa: F401  (registers the structured configs the cells compose)
 from pipeline.cells import (Interrupted, Progress, cell_overrides, cells, compose_cell, conf_digest,  # noqa: F401
                             flat_design, from_cache, gather, run_cells)  # (re-exported: defined here before)
-from pipeline.cli import Refusal, atomic_output, check_choice, check_file, check_overrides, check_sim, fail, stage, warn
+from pipeline.cli import (Refusal, atomic_output, check_choice, check_file, check_n_jobs, check_overrides, check_sim,
+                          fail, stage, warn)
 from pipeline.study import CRITERIA, FACTORS, REFERENCE
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -191,9 +192,7 @@ def check(mcfg, ctx) -> None:
     design = flat_design(mcfg.design)
     fixed = check_overrides("fixed", mcfg.fixed, ctx) + check_overrides("extra", mcfg.get("extra") or [], ctx)
     check_choice("launcher", mcfg.launcher, ctx.group_options("hydra/launcher"))
-    n = mcfg.n_jobs
-    if isinstance(n, bool) or not isinstance(n, int) or n == 0:
-        raise Refusal(f"n_jobs = {n}: a whole number of joblib workers is expected (-1: every core, 2: two ...)")
+    check_n_jobs(mcfg.n_jobs)
     if not isinstance(mcfg.figures, bool):
         raise Refusal(f"figures = {mcfg.figures}: accepted: true, false")
     if mcfg.reference:

@@ -46,7 +46,7 @@ from omegaconf import DictConfig, ListConfig, OmegaConf
 import models.schema  # noqa: F401  (registers the structured configs the points compose)
 from models.indicators import STUDY_KEYS
 from pipeline import gsa
-from pipeline.cli import Refusal, atomic_output, check_choice, check_overrides, check_sim, stage, warn
+from pipeline.cli import Refusal, atomic_output, check_choice, check_n_jobs, check_overrides, check_sim, stage, warn
 
 ROOT = Path(__file__).resolve().parents[1]
 MAX_PARAMETERS = 12
@@ -341,10 +341,7 @@ def check(cfg, ctx) -> None:
     common = fixed + check_overrides("base", cfg.base, ctx) + check_overrides("extra", cfg.extra, ctx)
     launcher = str(cfg.launcher or mcfg.launcher)
     check_choice("launcher", launcher, ctx.group_options("hydra/launcher"))
-    n = cfg.n_jobs
-    if n is not None and (isinstance(n, bool) or not isinstance(n, int) or n == 0):
-        raise Refusal(f"n_jobs = {n}: a whole number of joblib workers is expected (-1: every core, 2: two ...), "
-                      "or null (the matrix's)")
+    check_n_jobs(cfg.n_jobs, null="the matrix's")
     base = ctx.compose("config", common, where="base/extra: ")
     check_sim(base, where="base/extra: ", ctx=ctx)
     ends = {}

@@ -484,7 +484,7 @@ def _clean(o):
 def check(vc, ctx) -> None:
     """The precheck: the variants and the mini-sled's necks are options of the neck group, its headrests of the
     headrest group, every variant composes and validates at the rigs' step, the switches are booleans."""
-    from pipeline.cli import Refusal, check_list, check_overrides
+    from pipeline.cli import Refusal, check_list, check_n_jobs, check_overrides
 
     necks = ctx.group_options("neck")
     variants = check_list("variants", vc.variants, "neck options")
@@ -503,9 +503,7 @@ def check(vc, ctx) -> None:
     for v in variants:
         check_sim(ctx.compose("config", [f"neck={v}", f"solver.dt={float(vc.rig.dt)}"], where=f"variants: {v}: "),
                   where=f"variants: {v}: ")
-    n = vc.n_jobs
-    if isinstance(n, bool) or not isinstance(n, int) or n == 0 or n < -1:
-        raise Refusal(f"n_jobs = {n}: accepted: a whole number of workers >= 1, or -1 for every core")
+    check_n_jobs(vc.n_jobs)
     mc = vc.get("minisled")
     if mc and mc.necks:
         for i, n in enumerate(check_list("minisled.necks", mc.necks, "neck options", allow_empty=True)):

@@ -118,7 +118,7 @@ def sled(results, severity, path) -> list:
 def check(vc, ctx) -> None:
     """The precheck: the models are seatback options, the severities positive numbers, the fixed overrides
     compose, and every sled run the stage makes composes and validates (with the pulse's warnings)."""
-    from pipeline.cli import Refusal, check_list, check_overrides
+    from pipeline.cli import Refusal, check_list, check_n_jobs, check_overrides
 
     options = ctx.group_options("seatback")
     for i, m in enumerate(check_list("models", vc.models, "seatback options")):
@@ -128,9 +128,7 @@ def check(vc, ctx) -> None:
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v <= 100:
             raise Refusal(f"severities_kmh[{i}] = {v}: a velocity change in km/h is expected, in (0, 100]")
     fixed = check_overrides("fixed", vc.fixed, ctx)
-    n = vc.n_jobs
-    if isinstance(n, bool) or not isinstance(n, int) or n == 0 or n < -1:
-        raise Refusal(f"n_jobs = {n}: accepted: a whole number of workers >= 1, or -1 for every core")
+    check_n_jobs(vc.n_jobs)
     for k in ("max_load", "speed", "dt"):
         x = vc.rigs[k]
         if isinstance(x, bool) or not isinstance(x, (int, float)) or not x > 0:
