@@ -1,6 +1,7 @@
 """The neck validation stage writes its figures, table and metrics, and reports every variant against every
 corridor (a variant outside one is listed as failing it, not hidden)."""
 import json
+import os
 import subprocess
 import sys
 
@@ -11,9 +12,12 @@ from conftest import ROOT
 
 def test_validate_neck_stage_writes_its_outputs(tmp_path):
     out = tmp_path / "validation" / "neck"
+    # run from an empty folder: the mini-sled's runs go to the result cache under it (outputs/cache), not the tree's
     p = subprocess.run([sys.executable, "-m", "pipeline.validate_neck", f"output_dir={out}",
                         "variants=[rid3,hybrid3]", "rig.settle_time=0.1", "minisled.duration=0.12"],
-                       cwd=ROOT, capture_output=True, text=True, timeout=600)
+                       cwd=tmp_path, env=dict(os.environ, PYTHONPATH=str(ROOT)), capture_output=True, text=True,
+                       timeout=600)
+    assert (tmp_path / "outputs" / "cache").is_dir()
     assert p.returncode == 0, p.stderr[-3000:]
     for f in ("mertz.png", "tarriere.png", "pendulum.png", "mertz.svg", "table.csv", "table.md", "metrics.json",
               "details.json", "minisled.png", "minisled_separation.png", "minisled.csv"):
