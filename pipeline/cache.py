@@ -205,6 +205,12 @@ def cached_simulation(cfg, location, enabled=True, sim=None) -> tuple[dict, bool
     return simulation(cfg, location, enabled=enabled, sim=sim)
 
 
+def configured_run(cfg) -> dict:
+    """The payload of a valid config's run, through the cache its own config names (cache.dir, cache.enabled):
+    a stage's joblib job."""
+    return simulation(cfg, cfg.cache.dir, enabled=cfg.cache.enabled)[0]
+
+
 def simulation(cfg, location, enabled=True, sim=None) -> tuple[dict, bool]:
     """(payload, hit): the run of a valid config (validated at the stage's edge), from the cache when it holds
     a valid entry; a failed run stores nothing. `sim`: `sim_config(cfg)` when the caller has it."""

@@ -234,14 +234,6 @@ def run_variant(variant: str, vc, kw) -> tuple[list, dict, dict]:
     return rows, curves, metrics
 
 
-def _sled_channels(cfg) -> pd.DataFrame:
-    """One mini-sled test (a joblib job): its channels, through the result cache."""
-    from pipeline.cache import simulation
-
-    payload, _ = simulation(cfg, cfg.cache.dir, enabled=cfg.cache.enabled)
-    return payload["channels"]
-
-
 def run_minisled(vc) -> tuple[list, dict, dict, pd.DataFrame]:
     """The mini-sled headrest-sensitivity tests: table rows (each measure's separation, RID neck minus Hybrid III
     neck, > 0 where the RID neck separates the headrests better: the study's finding), channels, metrics and the
@@ -256,7 +248,9 @@ def run_minisled(vc) -> tuple[list, dict, dict, pd.DataFrame]:
     def runs(cfgs):  # side by side on joblib's workers, through the result cache
         from joblib import Parallel, delayed
 
-        return Parallel(n_jobs=int(vc.n_jobs))(delayed(_sled_channels)(cfg) for cfg in cfgs)
+        from pipeline.cache import configured_run
+
+        return [p["channels"] for p in Parallel(n_jobs=int(vc.n_jobs))(delayed(configured_run)(c) for c in cfgs)]
 
     ch, pk, sep = ms.run(compose_cfg, list(mc.necks), tuple(mc.modes), tuple(mc.overrides), runs=runs)
     peaks = pd.DataFrame([{"neck": n, "headrest": m, **pk[n][m]} for n in pk for m in pk[n]])

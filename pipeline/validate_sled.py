@@ -149,19 +149,12 @@ def _rigs(cfg, rig_settings) -> tuple[list, dict]:
         scene.close()
 
 
-def _sled_run(cfg) -> tuple[pd.DataFrame, dict]:
-    """One prechecked sled run through the result cache (a joblib job): its channels and indicators."""
-    from pipeline.cache import simulation
-
-    payload, _ = simulation(cfg, cfg.cache.dir, enabled=cfg.cache.enabled)
-    return payload["channels"], payload["indicators"]
-
-
 @stage("validate_sled", check=check)
 def main(vc: DictConfig) -> None:
-    from models.schema import validate
-
     from joblib import Parallel, delayed
+
+    from models.schema import validate
+    from pipeline.cache import configured_run
 
     out = Path(vc.output_dir)
     try:
@@ -175,7 +168,7 @@ def main(vc: DictConfig) -> None:
                         for v, model in runs]
             # the rigs of each model and every sled run, side by side on joblib's workers (n_jobs)
             done = Parallel(n_jobs=int(vc.n_jobs))(
-                [delayed(_rigs)(cfg, vc.rigs) for cfg in rig_cfgs] + [delayed(_sled_run)(cfg) for cfg in sim_cfgs])
+                [delayed(_rigs)(cfg, vc.rigs) for cfg in rig_cfgs] + [delayed(configured_run)(cfg) for cfg in sim_cfgs])
             for model, (rows, curves) in zip(vc.models, done[:len(rig_cfgs)]):
                 comp += rows
                 all_curves[model] = curves
@@ -189,9 +182,9 @@ def main(vc: DictConfig) -> None:
             for v in vc.severities_kmh:
                 results = {}
                 for model in vc.models:
-                    channels, indicators = sled_runs[(v, model)]
-                    results[model] = with_totals(channels)
-                    metrics["head_angle"][f"{model}_{v:g}kmh"] = indicators["head_angle"]
+                    payload = sled_runs[(v, model)]
+                    results[model] = with_totals(payload["channels"])
+                    metrics["head_angle"][f"{model}_{v:g}kmh"] = payload["indicators"]["head_angle"]
                 sled_rows += sled(results, v, tmp / f"sled_{v:g}kmh.png")
             pd.DataFrame(sled_rows).to_csv(tmp / "sled_comparison.csv", index=False)
             (tmp / "metrics.json").write_text(json.dumps(metrics, indent=1))
