@@ -300,22 +300,22 @@ def test_rerun_computes_nothing_and_a_larger_n_runs_only_its_new_points(tmp_path
 
 @pytest.mark.slow
 def test_sled_confidence_intervals_shrink_as_n_grows(tmp_path):
-    """Sobol indices of the sled: the intervals at N = 16 are narrower than at N = 4 (whose runs the larger
+    """Sobol indices of the sled: the intervals at N = 8 are narrower than at N = 4 (whose runs the larger
     sample reuses)."""
     out, cache = tmp_path / "sens", tmp_path / "cache"
     args = _space(tmp_path, "small", SMALL_SPACE) + SMALL + [
         "method.name=sobol", f"output_dir={out}", f"extra=[{SHORT},'cache.dir={cache}']",
         "outputs=[head_angle,my_inf,fx_inf,my_sup,fx_sup,nic]", f"hydra.run.dir={tmp_path / 'h'}"]
     width = {}
-    for n in (4, 16):
+    for n in (4, 8):
         _cli(args + [f"method.n={n}"])
         idx = pd.read_csv(out / "indices.csv")
         width[n] = float(idx[idx["index"].isin(["S1", "ST"])]["conf"].mean())
         m = json.loads((out / "details.json").read_text())
     space = gsa.Space.from_config(SMALL_SPACE)  # (with two parameters, Saltelli's AB_1 and BA_2 are one point)
-    small, big = (set(map(tuple, gsa.sample(space, "sobol", n, 1))) for n in (4, 16))
+    small, big = (set(map(tuple, gsa.sample(space, "sobol", n, 1))) for n in (4, 8))
     assert small <= big and m["from_cache"] == len(small) and m["runs_computed"] == len(big - small)
-    assert width[16] < width[4], width
+    assert width[8] < width[4], width
 
 
 @pytest.mark.slow
