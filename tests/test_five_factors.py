@@ -2,7 +2,8 @@
 added (`+design.pulse.scale=[0.8,1.0]`) runs through pipeline.matrix, pipeline.anova and pipeline.report. The
 variance analysis takes the matrix's own five factors (their main effects and ten two-factor interactions, the
 higher interactions pooled as error); the report renders it without the study's comparison and says so.
-The runs are short (solver.duration=0.02: the cells barely see the pulse), enough for the structure."""
+The runs are short (solver.duration=0.02: the cells barely see the pulse; settled for 0.1 s), enough for the
+structure."""
 import html
 import itertools
 import os
@@ -30,9 +31,9 @@ def _run(*args):
 @pytest.fixture(scope="module")
 def stages(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("five")
-    _run("pipeline.matrix", "+design.pulse.scale=[0.8,1.0]",
-         f"extra=['solver.duration=0.02','cache.dir={tmp / 'cache'}']", f"output_dir={tmp / 'matrix'}",
-         "figures=false", "n_jobs=2", f"hydra.run.dir={tmp / 'hydra' / 'matrix'}")
+    short = "'solver.duration=0.02','solver.settle_time=0.1','solver.settle_speed=100'"
+    _run("pipeline.matrix", "+design.pulse.scale=[0.8,1.0]", f"extra=[{short},'cache.dir={tmp / 'cache'}']",
+         f"output_dir={tmp / 'matrix'}", "figures=false", "n_jobs=2", f"hydra.run.dir={tmp / 'hydra' / 'matrix'}")
     _run("pipeline.anova", f"matrix={tmp / 'matrix' / 'table1.csv'}", f"output_dir={tmp / 'anova'}",
          f"hydra.run.dir={tmp / 'hydra' / 'anova'}")
     absent = tmp / "absent"  # the validation and sensitivity stages did not run for this matrix
