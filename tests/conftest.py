@@ -31,6 +31,25 @@ def sled(*overrides):
     return _runs[key]
 
 
+def pytest_configure(config):
+    """Compile the numba kernels (models/kernel.py, models/filters.py, cache=True) once, in the first process,
+    before pytest-xdist starts its workers: on a fresh clone every worker, and every app and launcher worker the
+    tests start, would otherwise compile them side by side until one has written the cache (some 50 s each on a
+    2-core CI machine; the suite took 978 s there against 804 s with the cache written). A short sled run calls
+    each of them with the types the runs use; with the cache in place it takes about a second."""
+    if hasattr(config, "workerinput"):  # an xdist worker: the controller has done it
+        return
+    from models.scene import Scene
+    from models.schema import validate
+
+    try:
+        c = make_cfg("solver.duration=0.02", "solver.settle_time=0.1", "solver.settle_speed=100")
+        validate(c)
+        Scene(c).run()
+    except Exception as e:  # noqa: BLE001  (the tests that run the kernel then say what is wrong)
+        print(f"conftest: compiling the kernels ahead failed: {e}", file=sys.stderr)
+
+
 @pytest.fixture
 def cfg():
     return make_cfg()
