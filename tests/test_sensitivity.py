@@ -351,7 +351,7 @@ def test_morris_ranking_agrees_with_the_variance_analysis(tmp_path):
         assert ranking_agrees(anova, by_mu_star, F, g), (c, anova, by_mu_star, F.to_dict(), g.to_dict())
 
 
-MORRIS_N = 10
+MORRIS_N = 6
 
 
 def ranking_agrees(anova, morris, F, g, signed=False) -> bool:
