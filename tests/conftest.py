@@ -35,8 +35,9 @@ def pytest_configure(config):
     """Compile the numba kernels (models/kernel.py, models/filters.py, cache=True) once, in the first process,
     before pytest-xdist starts its workers: on a fresh clone every worker, and every app and launcher worker the
     tests start, would otherwise compile them side by side until one has written the cache (some 50 s each on a
-    2-core CI machine; the suite took 978 s there against 804 s with the cache written). A short sled run calls
-    each of them with the types the runs use; with the cache in place it takes about a second."""
+    2-core CI machine; in a fresh clone the suite took 978 s without this, 888 s with it). A short sled run calls
+    each of them with the types the runs use; with the cache in place it adds some 5 s to a session (the
+    imports and the run)."""
     if hasattr(config, "workerinput"):  # an xdist worker: the controller has done it
         return
     from models.scene import Scene
