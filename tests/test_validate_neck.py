@@ -17,8 +17,8 @@ def test_validate_neck_stage_writes_its_outputs(tmp_path):
                         "variants=[rid3,hybrid3]", "rig.settle_time=0.1", "minisled.duration=0.12"],
                        cwd=tmp_path, env=dict(os.environ, PYTHONPATH=str(ROOT)), capture_output=True, text=True,
                        timeout=600)
-    assert (tmp_path / "outputs" / "cache").is_dir()
     assert p.returncode == 0, p.stderr[-3000:]
+    assert (tmp_path / "outputs" / "cache").is_dir()
     for f in ("mertz.png", "tarriere.png", "pendulum.png", "mertz.svg", "table.csv", "table.md", "metrics.json",
               "details.json", "minisled.png", "minisled_separation.png", "minisled.csv"):
         assert (out / f).is_file(), f
