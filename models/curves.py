@@ -7,8 +7,11 @@ stored energy for the energy guard.
 """
 from __future__ import annotations
 
+import functools
 import math
+import os
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -88,8 +91,6 @@ def winkler_share(total: Curve, gaps, step: float = 1e-3, x_end: float | None = 
     for by bounded least squares (scipy lsq_linear, increments >= 0) on the total load at every grid node, with
     a small penalty `smooth` on the change of increment from node to node (the grid's rows would otherwise let
     p oscillate where many points engage at once); beyond the grid p goes on with its last slope."""
-    from scipy.optimize import lsq_linear
-
     g = np.sort(np.asarray(gaps, float) - float(np.min(gaps)))
     x_end = float(total.x[-1] + g[-1]) if x_end is None else float(x_end)
     n = int(math.ceil(x_end / step))
@@ -109,7 +110,32 @@ def winkler_share(total: Curve, gaps, step: float = 1e-3, x_end: float | None = 
     target = total(d[1:])
     scale = max(float(target.max()), 1.0)
     D = smooth * (np.eye(n, k=1) - np.eye(n))[:-1]  # increments change slowly
-    sol = lsq_linear(np.vstack([A / scale, D / scale]), np.concatenate([target / scale, np.zeros(n - 1)]),
-                     bounds=(0.0, np.inf))
-    p = np.concatenate([[0.0], np.cumsum(np.maximum(sol.x, 1e-9))])
+    inc = _law_cache().cache(_rising_increments)(np.vstack([A / scale, D / scale]),
+                                                  np.concatenate([target / scale, np.zeros(n - 1)]))
+    p = np.concatenate([[0.0], np.cumsum(np.maximum(inc, 1e-9))])
     return Curve(d, p)
+
+
+def _rising_increments(M: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """min |M x - b| for x >= 0 (scipy's lsq_linear)."""
+    from scipy.optimize import lsq_linear
+
+    return lsq_linear(M, b, bounds=(0.0, np.inf)).x
+
+
+LAW_CACHE = Path(__file__).resolve().parent / "__pycache__" / "laws"
+
+
+@functools.lru_cache(maxsize=1)
+def _law_cache():
+    """Where the solved Winkler laws are kept (joblib.Memory): beside the numba kernels' cache, so that a process
+    does not import scipy.optimize (about 1 s here) to solve a law that an earlier process has solved for the
+    same inputs; joblib keys each entry by the arrays and by the solver function's code and writes it atomically.
+    Without a writable place every law is solved."""
+    import joblib
+
+    try:
+        LAW_CACHE.mkdir(parents=True, exist_ok=True)
+    except OSError:
+        return joblib.Memory(None, verbose=0)
+    return joblib.Memory(LAW_CACHE if os.access(LAW_CACHE, os.W_OK) else None, verbose=0)
