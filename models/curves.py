@@ -110,8 +110,7 @@ def winkler_share(total: Curve, gaps, step: float = 1e-3, x_end: float | None = 
     target = total(d[1:])
     scale = max(float(target.max()), 1.0)
     D = smooth * (np.eye(n, k=1) - np.eye(n))[:-1]  # increments change slowly
-    inc = _law_cache().cache(_rising_increments)(np.vstack([A / scale, D / scale]),
-                                                  np.concatenate([target / scale, np.zeros(n - 1)]))
+    inc = _kept_solver()(np.vstack([A / scale, D / scale]), np.concatenate([target / scale, np.zeros(n - 1)]))
     p = np.concatenate([[0.0], np.cumsum(np.maximum(inc, 1e-9))])
     return Curve(d, p)
 
@@ -127,15 +126,17 @@ LAW_CACHE = Path(__file__).resolve().parent / "__pycache__" / "laws"
 
 
 @functools.lru_cache(maxsize=1)
-def _law_cache():
-    """Where the solved Winkler laws are kept (joblib.Memory): beside the numba kernels' cache, so that a process
-    does not import scipy.optimize (about 1 s here) to solve a law that an earlier process has solved for the
-    same inputs; joblib keys each entry by the arrays and by the solver function's code and writes it atomically.
-    Without a writable place every law is solved."""
-    import joblib
-
+def _kept_solver():
+    """`_rising_increments` with its results kept on disk (joblib.Memory), wrapped once a process: beside the numba
+    kernels' cache, so that a process does not import scipy.optimize (about 1 s here) to solve a law that an
+    earlier process has solved for the same inputs; joblib keys each entry by the arrays and by the solver
+    function's code and writes it atomically. Without a writable place every law is solved."""
     try:
         LAW_CACHE.mkdir(parents=True, exist_ok=True)
     except OSError:
-        return joblib.Memory(None, verbose=0)
-    return joblib.Memory(LAW_CACHE if os.access(LAW_CACHE, os.W_OK) else None, verbose=0)
+        return _rising_increments
+    if not os.access(LAW_CACHE, os.W_OK):
+        return _rising_increments
+    import joblib
+
+    return joblib.Memory(LAW_CACHE, verbose=0).cache(_rising_increments)

@@ -16,11 +16,11 @@ GAPS = [0.0, 0.001, 0.004, 0.009, 0.016, 0.025]
 
 def _law(where, monkeypatch):
     monkeypatch.setattr(curves, "LAW_CACHE", where)
-    curves._law_cache.cache_clear()
+    curves._kept_solver.cache_clear()
     try:
         return curves.winkler_share(TOTAL, GAPS)
     finally:
-        curves._law_cache.cache_clear()
+        curves._kept_solver.cache_clear()
 
 
 def test_a_law_read_back_is_the_law_solved(tmp_path, monkeypatch):
