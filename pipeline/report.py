@@ -543,13 +543,15 @@ def front_page(ctx: Context) -> Section:
         if a.impact == "high":
             high.setdefault(a.summary, {}).update({kk: (v, a.unit) for kk, v in _identified_keys(fitted, a).items()})
     def fitted_as(kk: str, v: float, unit: str) -> str:
+        # the value as the report writes that unit (11.1 mm, not the key and 0.0111 m): the sentence before it
+        # gave the assumed value in words, so the reader compares two numbers, not a number and a config key
         if kk.endswith(".scale"):
-            return f"scaled by {v:.3g}"
-        return f"{kk.rsplit('.', 1)[-1]} = {v:.3g}" + (f" {unit}" if unit and unit != "-" else "")
+            return f"the chosen values scaled by {plain(v)}"
+        return (with_unit(v, unit) if unit and unit != "-" else plain(v)) + " instead"
 
-    lines = [line if not hits else line.rstrip(".") + "; the runs use the value identified on half of the study's "
-             "matrix ({sec:identify}): " + ", ".join(sorted({fitted_as(kk, *vu) for kk, vu in hits.items()})) + "."
-             for line, hits in high.items()]
+    lines = [line if not hits else line.rstrip(".") + "; the runs use "
+             + " and ".join(sorted({fitted_as(kk, *vu) for kk, vu in hits.items()}))
+             + ", identified on half of the study's matrix ({sec:identify})." for line, hits in high.items()]
     blocks += [Heading("Keep in mind"),
                Bullets(lines + ["The study's test curves are not available here. These assumptions, judged to "
                                      "move the results most, and every other value that is ours are listed with their "

@@ -242,8 +242,8 @@ def test_the_first_page_gives_the_answer(study):
     # an assumption whose value the runs replace by an identified one says so, with the value the runs use
     fitted = json.loads((ROOT / "conf" / "identified" / "study.json").read_text())
     depth = fitted["parameters"]["frame_depth"]["value"]
-    assert "the runs use the value identified on half of the study's matrix" in flat
-    assert f"frame_depth = {depth:.3g} m" in flat
+    assert f"the runs use {depth * 1000:.1f} mm instead, identified on half of the study's matrix" in flat
+    assert "frame_depth" not in flat  # the value rounded, with its unit, not the config key  # rounded, with its unit, no key name
     assert doc[1].get_text().lstrip().startswith("Contents")  # the answer fits on page 1
 
 
