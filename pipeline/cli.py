@@ -185,6 +185,46 @@ class Context:
     def is_group(self, name: str) -> bool:
         return bool(self._loader().repository.group_exists(name)) if name else False
 
+    def _wrong_type(self, config_name: str, overrides: list[str], e: Exception) -> str | None:
+        """The line for a value of the wrong type (`pulse.delta_v_kmh=abc`): the key, the value, what it must be
+        and, for a number, what the model's own check accepts for that key (models.schema.validate on the
+        config with the key at a value no check accepts, the other overrides kept); None for any other error."""
+        from hydra.core.global_hydra import GlobalHydra
+        from hydra.types import RunMode
+        from omegaconf import OmegaConf, open_dict
+        from omegaconf.errors import ValidationError
+
+        c = e
+        while c is not None and not isinstance(c, ValidationError):
+            c = c.__cause__
+        m = re.search(r"could not be converted to (\w+)|is not a valid (bool)", str(c)) if c is not None else None
+        key = getattr(c, "full_key", None)
+        if m is None or not key:
+            return None
+        kind = {"Float": "a number", "Integer": "a whole number", "bool": "true or false"}.get(m.group(1) or
+                                                                                          m.group(2), "another type")
+        line = f"{key} = {getattr(c, 'value', '?')}: must be {kind}"
+        probe = {"a number": float("nan"), "a whole number": -999_999_999}.get(kind)
+        if probe is None:
+            return line
+        from models.schema import ConfigError, validate
+
+        rest = [o for o in overrides if o.partition("=")[0].lstrip("+~") != key]
+        try:
+            cfg = GlobalHydra.instance().hydra.compose_config(
+                config_name=config_name, overrides=rest, run_mode=RunMode.RUN, from_shell=True,
+                with_log_configuration=False)
+            with open_dict(cfg):
+                OmegaConf.update(cfg, key, probe)
+            validate(cfg)
+        except ConfigError as ce:  # the key's own check, reached with the probe
+            found = re.match(rf"{re.escape(key)} = {re.escape(str(probe))}: (.*)", str(ce))
+            if found:
+                return f"{line}; {found.group(1)}"
+        except Exception:  # noqa: BLE001  (not a sled config, or another check first: the type alone)
+            pass
+        return line
+
     def compose(self, config_name: str, overrides: list[str], where: str = "", hydra: bool = False,
                 open_keys=()):
         """The config composed with these overrides, its keys checked against the closed schema; a failure
@@ -199,7 +239,7 @@ class Context:
                 config_name=config_name, overrides=overrides, run_mode=RunMode.RUN, from_shell=True,
                 with_log_configuration=False)
         except Exception as e:  # noqa: BLE001  (Hydra's composition and override errors)
-            raise Refusal(f"{where}{_one_line(e)}") from None
+            raise Refusal(f"{where}{self._wrong_type(config_name, overrides, e) or _one_line(e)}") from None
         added = [o for o in parsed if o.is_add() or o.is_force_add()]
         if added:
             base = None

@@ -65,6 +65,29 @@ def test_cli_rejects_bad_input_and_leaves_nothing(tmp_path):
     assert not run_dir.exists()
 
 
+WRONG_TYPE = [  # a value of the wrong type: the key, what it must be and what the model's own check accepts
+    ("pulse.delta_v_kmh=abc", "pulse.delta_v_kmh = abc: must be a number; accepted range (0, 100] km/h"),
+    ("design.k_upper.stiffness=stiff", "design.k_upper.stiffness = stiff: must be a number; accepted range (0, "),
+    ("occupant.head_back.points=many", "occupant.head_back.points = many: must be a whole number; accepted range "
+                                       "[2, 40]"),
+    ("output.figures=maybe", "output.figures = maybe: must be true or false"),
+]
+
+
+@pytest.mark.parametrize("override,line", WRONG_TYPE, ids=[o for o, _ in WRONG_TYPE])
+def test_a_value_of_the_wrong_type_names_its_key_and_range(override, line, capsys, tmp_path, monkeypatch):
+    from pipeline import cli, simulate
+
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as e:
+        cli.precheck("config", simulate.check, app="simulate", output_key=None,
+                     argv=[override, f"hydra.run.dir={tmp_path / 'run'}"])
+    assert e.value.code == 2
+    err = [ln for ln in capsys.readouterr().err.splitlines() if ln.strip()]
+    assert len(err) == 1 and err[0].startswith("config error: " + line), err
+    assert not (tmp_path / "run").exists() and not (tmp_path / "outputs").exists()
+
+
 def test_cli_rejects_a_bad_pulse_file(tmp_path):
     f = tmp_path / "p.csv"
     f.write_text("time,acceleration\n0,0\n0.05,nan\n0.1,0\n")
