@@ -189,8 +189,6 @@ class Context:
         """The line for a value of the wrong type (`pulse.delta_v_kmh=abc`): the key, the value, what it must be
         and, for a number, what the model's own check accepts for that key (models.schema.validate on the
         config with the key at a value no check accepts, the other overrides kept); None for any other error."""
-        from hydra.core.global_hydra import GlobalHydra
-        from hydra.types import RunMode
         from omegaconf import OmegaConf, open_dict
         from omegaconf.errors import ValidationError
 
@@ -211,9 +209,7 @@ class Context:
 
         rest = [o for o in overrides if o.partition("=")[0].lstrip("+~") != key]
         try:
-            cfg = GlobalHydra.instance().hydra.compose_config(
-                config_name=config_name, overrides=rest, run_mode=RunMode.RUN, from_shell=True,
-                with_log_configuration=False)
+            cfg = self.compose(config_name, rest)
             with open_dict(cfg):
                 OmegaConf.update(cfg, key, probe)
             validate(cfg)
@@ -221,7 +217,7 @@ class Context:
             found = re.match(rf"{re.escape(key)} = {re.escape(str(probe))}: (.*)", str(ce))
             if found:
                 return f"{line}; {found.group(1)}"
-        except Exception:  # noqa: BLE001  (not a sled config, or another check first: the type alone)
+        except Exception:  # noqa: BLE001  (not a sled config, a Refusal, or another check first: the type alone)
             pass
         return line
 

@@ -243,7 +243,7 @@ def test_the_first_page_gives_the_answer(study):
     fitted = json.loads((ROOT / "conf" / "identified" / "study.json").read_text())
     depth = fitted["parameters"]["frame_depth"]["value"]
     assert f"the runs use {depth * 1000:.1f} mm instead, identified on half of the study's matrix" in flat
-    assert "frame_depth" not in flat  # the value rounded, with its unit, not the config key  # rounded, with its unit, no key name
+    assert "frame_depth" not in flat  # the value rounded, with its unit, not the config key
     assert doc[1].get_text().lstrip().startswith("Contents")  # the answer fits on page 1
 
 
