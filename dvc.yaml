@@ -146,6 +146,7 @@ stages:
           - fixed
           - extra
           - launcher
+          - out_of_reach
     outs:
       - outputs/matrix/table1.csv:
           cache: false
@@ -154,6 +155,8 @@ stages:
       - outputs/matrix/main_effects.csv:
           cache: false
       - outputs/matrix/histories.csv:   # a few channels of every cell at 1 ms, for the report
+          cache: false
+      - outputs/matrix/out_of_reach.csv:  # the same cells with the headrest out of the head's reach
           cache: false
     metrics:
       - outputs/matrix/metrics.json:
@@ -305,6 +308,7 @@ stages:
       - outputs/validation/sled/sled_10kmh.png
       - outputs/matrix/table1.csv
       - outputs/matrix/histories.csv
+      - outputs/matrix/out_of_reach.csv
       - outputs/anova/effects.csv
       - outputs/anova/significance.csv
       - reference/paper_table1.csv

@@ -14,6 +14,10 @@ design:
 # factors are frame stiffnesses, which only the advanced model separates from the foam) and its neck model, the
 # RID-based biofidelic neck ("the influences ... were analysed with this model").
 fixed: [seatback=advanced, neck=biofidelic]
+# The same cells once more with the headrest this far behind the head (m; at most the 0.3 m design.d_x.distance
+# accepts), where the head never reaches it: what the design factors do through the torso alone, beside what they
+# do with the headrest (out_of_reach.csv; the report takes the seatback joint's effect apart with it). null: not run.
+out_of_reach: 0.30
 extra: []             # more overrides for every cell, after `fixed` (e.g. extra=['cache.dir=/scratch/c'])
 launcher: joblib      # hydra/launcher of the sweep: joblib, submitit_local, slurm (conf/hydra/launcher), basic
 n_jobs: -1            # joblib launcher workers (-1: every core)

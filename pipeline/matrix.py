@@ -15,6 +15,9 @@ this stage watches them arrive (progress on stderr), reads them back, and writes
   its shares, the head on the headrest and the headrest's travel), read from the result cache, for the report's
   figure of how the seatback joint acts; its header only when a cell's run is not in the cache (cache.enabled=false)
   or a cell failed;
+- out_of_reach.csv: the same cells, columns and order with the headrest `out_of_reach` metres behind the head,
+  where the head never meets it (its `headrest_distance` column), for the report's account of what the seatback
+  joint does through the torso alone; its header only with out_of_reach=null;
 - failed.csv: cells that failed, by their overrides (the stage then exits 1, after writing the rest).
 
 Every cell goes through the result cache (pipeline/cache.py): when all cells are cached no job is launched and
@@ -199,7 +202,11 @@ def check(mcfg, ctx) -> None:
         check_file("reference", mcfg.reference, "reference table")
     # composing and validating the cells is the slow part (some 0.15 s a composition): its outcome is a
     # function of conf/, the code and these overrides, kept beside the compose index once it passed
-    key = _checked_key(design, fixed)
+    reach = mcfg.get("out_of_reach")
+    if reach is not None and (isinstance(reach, bool) or not isinstance(reach, (int, float))):
+        raise Refusal(f"out_of_reach = {reach}: the headrest's distance behind the head for the matrix without it, "
+                      "in m, or null (not run); accepted range (0, 0.3] m")
+    key = _checked_key(design, [*fixed, f"out_of_reach={reach}"])
     seen = _stored(Path(str(mcfg.output_dir))).get("checked", {})
     if key in seen:
         for w in seen[key]:
@@ -246,6 +253,10 @@ def check(mcfg, ctx) -> None:
     for cell in trials:
         where = f"cell [{' '.join(cell_overrides(cell))}]: "
         keep = sim_ok(ctx.compose("config", cell_overrides(cell) + fixed, where=where), where) and keep
+    if reach is not None:  # the distance's own check (models.schema): "design.d_x.distance = ...: accepted range"
+        where = f"out_of_reach = {reach}: "
+        keep = sim_ok(ctx.compose("config", cell_overrides(first) + fixed + [f"design.d_x.distance={reach}"],
+                                  where=where), where) and keep
     if keep:
         _CHECKED[key] = list(dict.fromkeys(ws))
 
@@ -275,6 +286,40 @@ def _stored(out: Path) -> dict:
         return {}
 
 
+def _results(all_cells, fixed, design, index, mcfg, out, save_index, sweep, label) -> tuple[dict, list]:
+    """The cells' indicators with these fixed overrides, from the result cache or one sweep of the missing ones
+    (its job directories under out/sweep/<sweep>); and the failed cells. Ctrl-C ends the stage (exit 130)."""
+    results, missing = from_cache(all_cells, fixed, index)
+    failed = []
+    if not missing:
+        print(f"{label}: all {len(all_cells)} cells served from the cache", file=sys.stderr)
+        return results, failed
+    if results:
+        print(f"{label}: {len(all_cells)} cells, {len(results)} from the cache, {len(missing)} to run",
+              file=sys.stderr, flush=True)
+    sweep_root = out / "sweep"
+    shutil.rmtree(sweep_root, ignore_errors=True)
+    progress = Progress(len(missing), label)
+    try:
+        run_cells(missing, fixed, mcfg.launcher, mcfg.n_jobs, mcfg.figures, sweep_root / sweep, progress)
+    except Interrupted:
+        done = 0
+        for d in sorted(sweep_root.glob("*")) if sweep_root.is_dir() else []:
+            if d.is_dir():
+                done += len(gather(d, design, index, fixed, partial=True)[0])
+        save_index()
+        shutil.rmtree(sweep_root, ignore_errors=True)
+        have = len(results) + done
+        print(f"{label}: interrupted with {have}/{len(all_cells)} cells done (kept in the result cache); rerun "
+              f"the same command to resume with the {len(all_cells) - have} missing cells", file=sys.stderr)
+        sys.exit(130)
+    for d in sorted(p for p in sweep_root.iterdir() if p.is_dir() and not p.name.startswith(".")):
+        res, fl = gather(d, design, index, fixed)
+        results.update(res)
+        failed += fl
+    return results, failed
+
+
 @stage("matrix", check=check, open_keys=("design",))
 def main(mcfg: DictConfig) -> None:
     design = {k: list(v) for k, v in flat_design(OmegaConf.to_container(mcfg.design)).items()}
@@ -296,34 +341,19 @@ def main(mcfg: DictConfig) -> None:
         except OSError as e:
             fail(f"output error: output_dir = {out}: cannot write there ({e.strerror or e})")
 
-    results, missing = from_cache(all_cells, fixed, index)
-    failed = []
-    if missing:
-        if results:
-            print(f"matrix: {len(all_cells)} cells, {len(results)} from the cache, {len(missing)} to run",
-                  file=sys.stderr, flush=True)
-        sweep_root = out / "sweep"
-        shutil.rmtree(sweep_root, ignore_errors=True)
-        progress = Progress(len(missing))
-        try:
-            run_cells(missing, fixed, mcfg.launcher, mcfg.n_jobs, mcfg.figures, sweep_root / "0", progress)
-        except Interrupted:
-            done = 0
-            for d in sorted(sweep_root.glob("*")) if sweep_root.is_dir() else []:
-                if d.is_dir():
-                    done += len(gather(d, design, index, fixed, partial=True)[0])
-            save_index()
-            shutil.rmtree(sweep_root, ignore_errors=True)
-            have = len(results) + done
-            print(f"matrix: interrupted with {have}/{len(all_cells)} cells done (kept in the result cache); rerun "
-                  f"the same command to resume with the {len(all_cells) - have} missing cells", file=sys.stderr)
-            sys.exit(130)
-        for d in sorted(p for p in sweep_root.iterdir() if p.is_dir() and not p.name.startswith(".")):
-            res, fl = gather(d, design, index, fixed)
-            results.update(res)
-            failed += fl
-    else:
-        print(f"matrix: all {len(all_cells)} cells served from the cache", file=sys.stderr)
+    results, failed = _results(all_cells, fixed, design, index, mcfg, out, save_index, "0", "matrix")
+    reach = mcfg.get("out_of_reach")
+    free = None
+    if reach is not None and not failed:  # the same cells, the head never reaching the headrest
+        fr, ffail = _results(all_cells, [*fixed, f"design.d_x.distance={reach}"], design, index, mcfg, out,
+                             save_index, "1", "matrix, headrest out of reach")
+        failed += [dict(f, cell=[*f["cell"], f"design.d_x.distance={reach}"]) for f in ffail]
+        free = table(design, fr).assign(headrest_distance=float(reach))  # m behind the head, as run
+        touched = free.loc[free["headrest_contact_time"].notna(), "test"].tolist() \
+            if "headrest_contact_time" in free else []
+        if touched:
+            warn(f"out_of_reach = {reach} m: the head still reached the headrest in test(s) "
+                 f"{', '.join(map(str, touched))}; out_of_reach.csv is not the matrix without the headrest")
     save_index()
     df = table(design, results)
     metrics = {"cells": len(all_cells), "done": len(df), "failed": len(failed)}
@@ -333,6 +363,8 @@ def main(mcfg: DictConfig) -> None:
     with atomic_output(out, remove=() if failed else ("failed.csv",)) as tmp:
         df.to_csv(tmp / "table1.csv", index=False, float_format="%.6g")
         hist.to_csv(tmp / "histories.csv", index=False, float_format="%.6g")
+        (free if free is not None else pd.DataFrame(columns=["test", *design, *CRITERIA])).to_csv(
+            tmp / "out_of_reach.csv", index=False, float_format="%.6g")  # its header only when not run
         cmp = compare(df, design, reference, out, tmp) if len(df) else _no_comparison(tmp, "every cell failed")
         if cmp:
             metrics["comparison"] = cmp

@@ -22,12 +22,12 @@ def _env():
     return dict(os.environ, PYTHONPATH=str(ROOT))
 
 
-def _matrix(tmp, name, design, fixed, launcher="joblib", expect=0):
+def _matrix(tmp, name, design, fixed, launcher="joblib", expect=0, **more):
     conf = tmp / "conf"
     conf.mkdir(exist_ok=True)
     (conf / f"{name}.yaml").write_text(yaml.safe_dump({
         "design": design, "fixed": fixed, "launcher": launcher, "n_jobs": 2, "output_dir": str(tmp / name),
-        "reference": "", "figures": False,
+        "reference": "", "figures": False, **more,
         "hydra": {"run": {"dir": str(tmp / "hydra" / name)}, "job": {"chdir": False}}}))
     t0 = time.time()
     p = subprocess.run([sys.executable, "-m", "pipeline.matrix", "--config-dir", str(conf), "--config-name", name],
@@ -201,3 +201,28 @@ def test_without_the_cache_histories_hold_no_rows_and_nothing_stale(small):
     _matrix(tmp, "nocache", {"d_x": ["near"]}, SHORT + ["cache.enabled=false"])
     h = pd.read_csv(out / "histories.csv")
     assert (out / "table1.csv").is_file() and h.empty and list(h.columns[:3]) == ["test", "d_x", "t"]
+
+
+def test_the_same_cells_with_the_headrest_out_of_reach_run_beside_the_matrix(tmp_path):
+    """out_of_reach: the matrix's cells once more with the headrest that far behind the head (out_of_reach.csv,
+    for the report's account of the seatback joint): there the head never meets the headrest and extends further
+    than where the headrest, 5 cm behind it, stops it; the cells and their order are the matrix's. Without the
+    key the file is its header only (a DVC output)."""
+    fixed = ["solver.duration=0.12", "seatback=advanced", "neck=biofidelic", f"cache.dir={tmp_path / 'cache'}"]
+    p, _ = _matrix(tmp_path, "reach", {"k_joint": ["soft", "stiff"]}, fixed, out_of_reach=0.3)
+    t1 = pd.read_csv(tmp_path / "reach" / "table1.csv")
+    free = pd.read_csv(tmp_path / "reach" / "out_of_reach.csv")
+    assert list(free["test"]) == list(t1["test"]) == [1, 2] and list(free["k_joint"]) == ["soft", "stiff"]
+    assert (free["headrest_distance"] == 0.3).all()
+    assert t1["headrest_contact_time"].notna().all() and free["headrest_contact_time"].isna().all()
+    assert (free["head_angle"] > t1["head_angle"] + 5.0).all(), (free["head_angle"], t1["head_angle"])
+    assert "matrix, headrest out of reach: 2/2 cells done" in p.stderr
+    _matrix(tmp_path, "plain", {"k_joint": ["soft"]}, fixed)
+    plain = pd.read_csv(tmp_path / "plain" / "out_of_reach.csv")
+    assert plain.empty and list(plain.columns[:2]) == ["test", "k_joint"]
+
+
+def test_a_headrest_not_out_of_reach_is_said_so(tmp_path):
+    fixed = ["solver.duration=0.12", f"cache.dir={tmp_path / 'cache'}"]
+    p, _ = _matrix(tmp_path, "near", {"k_joint": ["soft"]}, fixed, out_of_reach=0.02)
+    assert "out_of_reach = 0.02 m: the head still reached the headrest in test(s) 1" in p.stderr

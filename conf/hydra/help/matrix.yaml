@@ -7,8 +7,9 @@ header: |
   the last factor varying fastest) runs as one Hydra multirun of pipeline.simulate through the result cache,
   with progress on stderr. Writes table1.csv (the columns of the study's Table 1, then every indicator),
   comparison.csv, main_effects.csv, comparison.png and metrics.json into output_dir; failed cells go to
-  failed.csv by their overrides. Cells already in the cache are not run again, so an interrupted matrix
-  resumes with its missing cells.
+  failed.csv by their overrides. The same cells then run once more with the headrest out of the head's
+  reach (out_of_reach.csv: what the factors do through the torso alone). Cells already in the cache are not
+  run again, so an interrupted matrix resumes with its missing cells.
 footer: |
   Examples:
     python -m pipeline.matrix design.k_joint=[stiff] design.d_x=[near,far]
@@ -23,6 +24,7 @@ template: |
                                   (e.g. pulse.scale)
     fixed=[override,...]          the matrix's own overrides of every cell (seatback and neck choice)
     extra=[override,...]          more overrides of every cell, after fixed (quote the list: "extra=['k=v']")
+    out_of_reach=0.3              m behind the head for the cells without the headrest (null: not run)
     launcher=joblib               hydra/launcher of the sweep: basic, joblib, submitit_local, submitit_slurm, slurm
     n_jobs=-1                     joblib workers (-1: every core)
     output_dir=outputs/matrix     reference=PATH (the study's Table 1 CSV)   figures=false (per-cell figures)
