@@ -1202,6 +1202,83 @@ def joint_pairs(ctx: Context) -> tuple[pd.DataFrame, dict, list]:
     return ctx.memo["joint_pairs"]
 
 
+JOINT_CRITERIA = ("head_angle", "my_inf", "my_sup")  # the criteria of conclusion 3
+UPPER_WHERE = ((None, "all sixteen cells"), ({"k_upper": "soft"}, "soft upper seatback"),
+               ({"k_upper": "stiff"}, "stiff upper seatback"))
+
+
+def reach_effects(ctx: Context) -> tuple[pd.DataFrame, float]:
+    """The seatback joint's effect (stiff minus soft) on the criteria of conclusion 3, over all cells and behind
+    each upper seatback: with the headrest in reach (the matrix), out of the head's reach (the matrix's
+    out_of_reach.csv: the same cells, the headrest far behind the head) and in the study; and that distance (m).
+    Read once."""
+    if "reach" in ctx.memo:
+        return ctx.memo["reach"]
+    p = ctx.path("matrix", "out_of_reach.csv")
+    free = ctx.csv("matrix", "out_of_reach.csv")
+    if free.empty:
+        raise NotRun(f"{p} holds no cells: the matrix ran with out_of_reach=null")
+    t = ctx.matrix.table
+    if "headrest_distance" not in free or sorted(free["test"]) != sorted(t["test"]):
+        raise NotRun(f"{p} is not of {ctx.matrix.path} (its cells differ): rerun pipeline.matrix")
+    touched = free.loc[free["headrest_contact_time"].notna(), "test"].tolist() \
+        if "headrest_contact_time" in free else []
+    if touched:
+        raise NotRun(f"{p}: the head still reached the headrest in test(s) {', '.join(map(str, touched))}, so it is "
+                     "not the matrix without the headrest; rerun pipeline.matrix with a larger out_of_reach")
+    free = free.astype({f: str for f in FACTORS if f in free})
+    rows = [{"criterion": c, "where": label, "unit": CRIT[c][1],
+             "in_reach": main_effect(t, c, "k_joint", where), "out_of_reach": main_effect(free, c, "k_joint", where),
+             "study": main_effect(ctx.study[0], c, "k_joint", where)}
+            for c in JOINT_CRITERIA for where, label in UPPER_WHERE]
+    ctx.memo["reach"] = (pd.DataFrame(rows), float(free["headrest_distance"].iloc[0]))
+    return ctx.memo["reach"]
+
+
+def reach_table(ctx: Context) -> Table:
+    tab, dist = reach_effects(ctx)
+    rows = [dict(r, criterion=f"{CRIT[r['criterion']][0]}", **{k: fmt(r[k], CRIT[r["criterion"]][2], True)[0]
+                                                               for k in ("in_reach", "out_of_reach", "study")})
+            for r in tab.to_dict("records")]
+    return Table("joint_reach", "The seatback joint's effect (K-joint stiff minus soft) with the headrest in the "
+                 f"head's reach (the matrix) and out of it (the same cells, the headrest {dist * 100:.0f} cm behind "
+                 "the head), over all cells and behind each upper seatback, beside the study's.", pd.DataFrame(rows),
+                 {"criterion": Col("Criterion", width=18), "where": Col("Cells", width=16),
+                  "unit": Col("Unit", width=5), "in_reach": Col("Headrest in reach", width=10, align="right"),
+                  "out_of_reach": Col("Out of reach", width=10, align="right"),
+                  "study": Col("Study", width=8, align="right")})
+
+
+def _reach_sentence(ctx: Context) -> str:
+    """What the joint does without the headrest, against what it does with it (empty when not run)."""
+    try:
+        tab, dist = reach_effects(ctx)
+    except NotRun:
+        return ""
+    r = {(x.criterion, x.where): x for x in tab.itertuples()}
+    every = UPPER_WHERE[0][1]
+    soft, stiff = (r["head_angle", w] for _, w in UPPER_WHERE[1:])
+
+    def val(c, k):
+        return fmt(getattr(r[c, every], k), CRIT[c][2], True)[0] + " " + CRIT[c][1]
+
+    free = [f"{'the ' if c == 'head_angle' else ''}{CRIT_SHORT[c]} by {val(c, 'out_of_reach')}" for c in JOINT_CRITERIA]
+    free = ", ".join(free[:-1]) + " and " + free[-1]
+    held = ", ".join(val(c, "in_reach") for c in JOINT_CRITERIA)
+    sign = {k: [np.sign(getattr(r[c, every], k)) for c in JOINT_CRITERIA] for k in ("in_reach", "out_of_reach",
+                                                                                   "study")}
+    gist = ""
+    if sign["out_of_reach"] == sign["study"]:
+        gist = " Without the headrest the joint's effects have the study's sign on average"
+        gist += ("; the sign turns with the head's contact with the headrest, which rides on the seatback." if
+                 all(a != b for a, b in zip(sign["in_reach"], sign["out_of_reach"])) else ".")
+    return (f" With the headrest out of the head's reach (the same cells, the headrest {dist * 100:.0f} cm behind the "
+            f"head; {{tab:joint_reach}}) stiffening the joint changes {free} (the head angle "
+            f"{fmt(soft.out_of_reach, 'deg', True)[0]} deg behind a soft upper seatback, "
+            f"{fmt(stiff.out_of_reach, 'deg', True)[0]} deg behind a stiff one); with it in reach {held}."
+            + gist)
+
+
 def _ms(x) -> str:
     return f"{x * 1e3:.0f} ms" if x is not None else "never"
 
@@ -1223,7 +1300,8 @@ def joint_summary(ctx: Context) -> list:
         f"{p['d_x']} (tests {s_['test']} and {k_['test']}), {y}; a joint at its yield moment turns on under what the "
         "head adds on the headrest, so the seatback carries the headrest away instead of stopping the head: "
         f"{s_['travel'] * 100:.1f} cm rearward at the peak extension against {k_['travel'] * 100:.1f} cm on the "
-        f"stiff joint, and {s_['peak']:.1f} deg of extension against {k_['peak']:.1f} deg." + _trend_gist(ctx))]
+        f"stiff joint, and {s_['peak']:.1f} deg of extension against {k_['peak']:.1f} deg." + _reach_sentence(ctx)
+        + _trend_gist(ctx))]
 
 
 def _trend_gist(ctx: Context) -> str:
@@ -1574,14 +1652,19 @@ def joint_mechanism(ctx: Context) -> list:
     path = rf.joint_mechanism(hist, [(f"headrest {p['d_x']} (tests {p['soft']['test']} and {p['stiff']['test']})",
                                       p["soft"]["test"], p["stiff"]["test"]) for p in pairs],
                               yields, ctx.figdir / "joint_mechanism.svg")
+    try:
+        reach = [reach_table(ctx)]
+        reach_words = ("{tab:joint_reach} gives the joint's effect with the headrest out of the head's reach, where "
+                       "only that acts, beside its effect with the headrest in reach.")
+    except NotRun as e:
+        reach, reach_words = [], f"its effect with the headrest out of the head's reach is not measured here ({e})."
     return [Paragraph("A joint at its yield moment turns on under any further load: what the head puts on the "
                       "headrest then turns the seatback, and the headrest with it, further rearward instead of "
                       "stopping the head ({fig:joint_mechanism})."),
             Bullets(sentences),
-            Paragraph("The study does not say why its stiffer joint raises the extension. In this model a stiffer "
-                      "joint does raise it when the headrest is out of the head's reach (the test suite checks "
-                      "it): a seatback that does not give way pushes the torso forward harder and the head "
-                      "follows late. With the headrest within reach, a joint that yields early and far, well "
+            Paragraph("The study does not say why its stiffer joint raises the extension. In this model a seatback "
+                      "that does not give way pushes the torso forward harder and the head follows late; "
+                      + reach_words + " With the headrest within reach, a joint that yields early and far, well "
                       "below the occupant's load, still eases the torso behind a stiff upper seatback and gives "
                       "less extension than one that holds (the test suite checks that too); a joint that is still "
                       "yielding when the head meets the headrest, as the soft joint is here, carries the headrest "
@@ -1589,7 +1672,7 @@ def joint_mechanism(ctx: Context) -> list:
             Figure("joint_mechanism", "How the seatback joint acts with a stiff upper and a soft lower seatback: "
                    "head-torso extension (top), the recliner's moment (middle; solid: total, dashed: the part "
                    "from the head on the headrest, dotted: each joint's yield moment) and the headrest face's "
-                   "rearward travel (bottom), soft and stiff joint, headrest near and far.", path)]
+                   "rearward travel (bottom), soft and stiff joint, headrest near and far.", path)] + reach
 
 
 TREND_INPUT_NAMES = {"frame_depth": "seatback foam before the frame", "seat_foam": "seatback foam level",

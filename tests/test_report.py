@@ -542,6 +542,51 @@ def test_the_joint_mechanism_is_told_with_the_numbers_of_the_cells_histories(tmp
     assert pdf_violations(out / "report.pdf") == []
 
 
+def _effect(df, crit, upper=None):
+    d = df if upper is None else df[df["k_upper"] == upper]
+    return d.loc[d["k_joint"] == "stiff", crit].mean() - d.loc[d["k_joint"] == "soft", crit].mean()
+
+
+def test_the_joint_is_taken_apart_with_the_cells_out_of_the_head_s_reach(tmp_path):
+    """The matrix's out_of_reach.csv (the same cells, the head never meeting the headrest) gives the joint's
+    effect without the headrest beside its effect with it: a table in the joint's appendix, its numbers in the
+    conclusions; a file in which the head still met the headrest is not used, and the report says why."""
+    table = _study_table()
+    inputs = _inputs(tmp_path, table)
+    _histories(table).to_csv(tmp_path / "matrix" / "histories.csv", index=False)
+    free = table.copy()
+    free.loc[free["k_joint"] == "stiff", "head_angle"] += 10.0
+    free.loc[free["k_joint"] == "stiff", "my_inf"] -= 12.0
+    free = free.assign(headrest_contact_time=float("nan"), headrest_distance=0.3)
+    free.to_csv(tmp_path / "matrix" / "out_of_reach.csv", index=False)
+    out = tmp_path / "out"
+    doc = _make(inputs, out)
+    page = re.sub(r"\s+", " ", html.unescape((out / "report.html").read_text()).replace("\xa0", " "))
+    f = {c: f"{_effect(free, c):+.1f}" for c in ("head_angle", "my_inf", "my_sup")}
+    assert f["my_inf"].startswith("-")  # shown with a minus sign
+    f["my_inf"] = "\u2212" + f["my_inf"][1:]
+    assert ("With the headrest out of the head's reach (the same cells, the headrest 30 cm behind the head; "
+            f"Table ") in page
+    assert (f"stiffening the joint changes the head angle by {f['head_angle']} deg, My-inf by {f['my_inf']} N m and "
+            f"My-sup by {f['my_sup']} N m (the head angle {_effect(free, 'head_angle', 'soft'):+.1f} deg behind a "
+            f"soft upper seatback, {_effect(free, 'head_angle', 'stiff'):+.1f} deg behind a stiff one); with it in "
+            f"reach {_effect(table, 'head_angle'):+.1f} deg") in page
+    assert "have the study's sign on average" not in page  # My-inf has the other sign out of reach
+    reach = [b for b in {s.id: s for s in doc.sections}["joint_mechanism"].blocks
+             if getattr(b, "id", "") == "joint_reach"]
+    assert len(reach) == 1 and len(reach[0].data) == 9  # three criteria: all cells, soft and stiff upper seatback
+    assert pdf_violations(out / "report.pdf") == []
+    free.loc[free["test"] == 3, "headrest_contact_time"] = 0.09
+    free.to_csv(tmp_path / "matrix" / "out_of_reach.csv", index=False)
+    out2 = tmp_path / "out2"
+    doc = _make(inputs, out2)
+    page = re.sub(r"\s+", " ", html.unescape((out2 / "report.html").read_text()).replace("\xa0", " "))
+    assert "With the headrest out of the head's reach" not in page
+    assert "the head still reached the headrest in test(s) 3, so it is not the matrix without the headrest" in page
+    assert not [b for b in {s.id: s for s in doc.sections}["joint_mechanism"].blocks
+                if getattr(b, "id", "") == "joint_reach"]
+
+
 def test_without_histories_the_joint_mechanism_says_why_it_is_not_drawn(study):
     page = re.sub(r"\s+", " ", html.unescape((study / "report.html").read_text()))
     assert "the matrix ran without its result cache" in page and 'id="fig-joint_mechanism"' not in page
