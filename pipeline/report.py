@@ -527,7 +527,8 @@ def front_page(ctx: Context) -> Section:
               Heading("The model")]
     blocks.append(Bullets(model_lines(ctx)))
     if m.is_study and ctx.study:
-        blocks += [Heading("The answer"), conclusions_table(ctx, judge(ctx))]
+        judged = judge(ctx)
+        blocks += [Heading("The answer"), conclusions_table(ctx, judged)] + _reach_front(ctx, judged)
     else:
         why = ctx.study_note or f"this matrix is not the study's 2⁴ design: {m.why_not}"
         blocks += [Heading("The answer"),
@@ -1277,6 +1278,26 @@ def _reach_sentence(ctx: Context) -> str:
             f"{fmt(soft.out_of_reach, 'deg', True)[0]} deg behind a soft upper seatback, "
             f"{fmt(stiff.out_of_reach, 'deg', True)[0]} deg behind a stiff one); with it in reach {held}."
             + gist)
+
+
+def _reach_front(ctx: Context, judged: list[dict]) -> list:
+    """One line under the first page's conclusions: conclusion 3, not reproduced, with the headrest out of the
+    head's reach, when its effects there have the study's signs (nothing otherwise)."""
+    c3 = CONCLUSIONS[2]
+    if judged[2]["verdict"]:
+        return []
+    try:
+        tab, _ = reach_effects(ctx)
+    except NotRun:
+        return []
+    r = {x.criterion: x for x in tab.itertuples() if x.where == UPPER_WHERE[2][1]}
+    if any(np.sign(r[c].out_of_reach) != np.sign(r[c].study) for c in c3["criteria"]):
+        return []
+    vals = ", ".join(f"{CRIT_SHORT[c]} {fmt(r[c].out_of_reach, CRIT[c][2], True)[0]} {CRIT[c][1]}"
+                     for c in c3["criteria"])
+    return [Paragraph(f"Conclusion 3 with the headrest out of the head's reach (the same cells): {vals}, the "
+                      "study's signs; the headrest, riding on the yielding seatback, turns them "
+                      "({sec:joint_mechanism}).", "note")]
 
 
 def _ms(x) -> str:

@@ -587,6 +587,37 @@ def test_the_joint_is_taken_apart_with_the_cells_out_of_the_head_s_reach(tmp_pat
                 if getattr(b, "id", "") == "joint_reach"]
 
 
+def test_the_first_page_says_how_conclusion_3_fares_without_the_headrest(tmp_path):
+    """Conclusion 3 not reproduced, and with the headrest out of the head's reach its effects (stiff upper
+    seatback) have the study's signs: one line under the first page's conclusions says so, with those numbers."""
+    from pipeline.document import fmt
+
+    study = _study_table()
+    table = study.copy()
+    stiff = table["k_joint"] == "stiff"
+    table.loc[stiff, ["head_angle", "my_inf", "my_sup"]] -= 20.0  # the joint's effects turned
+    inputs = _inputs(tmp_path, table)
+    study.assign(headrest_contact_time=float("nan"), headrest_distance=0.3).to_csv(
+        tmp_path / "matrix" / "out_of_reach.csv", index=False)
+    out = tmp_path / "out"
+    doc = _make(inputs, out)
+    shown = {c: fmt(_effect(study, c, "stiff"), "Nm" if c != "head_angle" else "deg", True)[0]
+             for c in ("my_sup", "my_inf", "head_angle")}
+    line = (f"Conclusion 3 with the headrest out of the head's reach (the same cells): My-sup {shown['my_sup']} N m, "
+            f"My-inf {shown['my_inf']} N m, head angle {shown['head_angle']} deg, the study's signs; the headrest, "
+            "riding on the yielding seatback, turns them")
+    front = " ".join(getattr(b, "text", "") for b in doc.front.blocks)
+    assert line in re.sub(r"\s+", " ", front)
+    pdf = pymupdf.open(out / "report.pdf")
+    assert "Conclusion 3 with the headrest out of the head" in pdf[0].get_text()
+    assert pdf[1].get_text().lstrip().startswith("Contents")  # the answer still fits on page 1
+    # out of reach with the other sign on one of them: no such line
+    study.assign(headrest_contact_time=float("nan"), headrest_distance=0.3, my_sup=0.0).to_csv(
+        tmp_path / "matrix" / "out_of_reach.csv", index=False)
+    doc = _make(inputs, tmp_path / "out2")
+    assert "out of the head's reach" not in " ".join(getattr(b, "text", "") for b in doc.front.blocks)
+
+
 def test_without_histories_the_joint_mechanism_says_why_it_is_not_drawn(study):
     page = re.sub(r"\s+", " ", html.unescape((study / "report.html").read_text()))
     assert "the matrix ran without its result cache" in page and 'id="fig-joint_mechanism"' not in page
