@@ -566,7 +566,7 @@ def test_the_joint_is_taken_apart_with_the_cells_out_of_the_head_s_reach(tmp_pat
     assert f["my_inf"].startswith("-")  # shown with a minus sign
     f["my_inf"] = "\u2212" + f["my_inf"][1:]
     assert ("With the headrest out of the head's reach (the same cells, the headrest 30 cm behind the head; "
-            f"Table ") in page
+            "Table ") in page
     assert (f"stiffening the joint changes the head angle by {f['head_angle']} deg, My-inf by {f['my_inf']} N m and "
             f"My-sup by {f['my_sup']} N m (the head angle {_effect(free, 'head_angle', 'soft'):+.1f} deg behind a "
             f"soft upper seatback, {_effect(free, 'head_angle', 'stiff'):+.1f} deg behind a stiff one); with it in "
