@@ -1238,8 +1238,8 @@ def reach_effects(ctx: Context) -> tuple[pd.DataFrame, float]:
 
 def reach_table(ctx: Context) -> Table:
     tab, dist = reach_effects(ctx)
-    rows = [dict(r, criterion=f"{CRIT[r['criterion']][0]}", **{k: fmt(r[k], CRIT[r["criterion"]][2], True)[0]
-                                                               for k in ("in_reach", "out_of_reach", "study")})
+    rows = [dict(r, criterion=CRIT[r["criterion"]][0], **{k: fmt(r[k], CRIT[r["criterion"]][2], True)[0]
+                                                          for k in ("in_reach", "out_of_reach", "study")})
             for r in tab.to_dict("records")]
     return Table("joint_reach", "The seatback joint's effect (K-joint stiff minus soft) with the headrest in the "
                  f"head's reach (the matrix) and out of it (the same cells, the headrest {dist * 100:.0f} cm behind "
@@ -1295,8 +1295,10 @@ def _reach_front(ctx: Context, judged: list[dict]) -> list:
         return []
     vals = ", ".join(f"{CRIT_SHORT[c]} {fmt(r[c].out_of_reach, CRIT[c][2], True)[0]} {CRIT[c][1]}"
                      for c in c3["criteria"])
+    turned = [c for c in c3["criteria"] if np.sign(r[c].in_reach) != np.sign(r[c].study)]
+    which = "them" if len(turned) == len(c3["criteria"]) else _and(f"{CRIT_SHORT[c]}'s" for c in turned)
     return [Paragraph(f"Conclusion 3 with the headrest out of the head's reach (the same cells): {vals}, the "
-                      "study's signs; the headrest, riding on the yielding seatback, turns them "
+                      f"study's signs; the headrest, riding on the yielding seatback, turns {which} "
                       "({sec:joint_mechanism}).", "note")]
 
 

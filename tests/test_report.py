@@ -616,6 +616,15 @@ def test_the_first_page_says_how_conclusion_3_fares_without_the_headrest(tmp_pat
         tmp_path / "matrix" / "out_of_reach.csv", index=False)
     doc = _make(inputs, tmp_path / "out2")
     assert "out of the head's reach" not in " ".join(getattr(b, "text", "") for b in doc.front.blocks)
+    # only My-sup turned with the headrest in reach: the line says which
+    one = study.copy()
+    one.loc[one["k_joint"] == "stiff", "my_sup"] -= 20.0
+    inputs = _inputs(tmp_path / "one", one)
+    study.assign(headrest_contact_time=float("nan"), headrest_distance=0.3).to_csv(
+        tmp_path / "one" / "matrix" / "out_of_reach.csv", index=False)
+    doc = _make(inputs, tmp_path / "out3")
+    assert "riding on the yielding seatback, turns My-sup's (" in " ".join(
+        getattr(b, "text", "") for b in doc.front.blocks)
 
 
 def test_without_histories_the_joint_mechanism_says_why_it_is_not_drawn(study):
