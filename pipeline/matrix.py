@@ -363,8 +363,8 @@ def main(mcfg: DictConfig) -> None:
     with atomic_output(out, remove=() if failed else ("failed.csv",)) as tmp:
         df.to_csv(tmp / "table1.csv", index=False, float_format="%.6g")
         hist.to_csv(tmp / "histories.csv", index=False, float_format="%.6g")
-        (free if free is not None else pd.DataFrame(columns=["test", *design, *CRITERIA])).to_csv(
-            tmp / "out_of_reach.csv", index=False, float_format="%.6g")  # its header only when not run
+        (free if free is not None else table(design, {})).to_csv(  # its header only when not run
+            tmp / "out_of_reach.csv", index=False, float_format="%.6g")
         cmp = compare(df, design, reference, out, tmp) if len(df) else _no_comparison(tmp, "every cell failed")
         if cmp:
             metrics["comparison"] = cmp

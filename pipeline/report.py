@@ -1203,7 +1203,7 @@ def joint_pairs(ctx: Context) -> tuple[pd.DataFrame, dict, list]:
     return ctx.memo["joint_pairs"]
 
 
-JOINT_CRITERIA = ("head_angle", "my_inf", "my_sup")  # the criteria of conclusion 3
+JOINT_CRITERIA = tuple(c for c in CRITERIA if c in CONCLUSIONS[2]["criteria"])  # conclusion 3's, in Table 1 order
 UPPER_WHERE = ((None, "all sixteen cells"), ({"k_upper": "soft"}, "soft upper seatback"),
                ({"k_upper": "stiff"}, "stiff upper seatback"))
 
@@ -1263,8 +1263,8 @@ def _reach_sentence(ctx: Context) -> str:
     def val(c, k):
         return fmt(getattr(r[c, every], k), CRIT[c][2], True)[0] + " " + CRIT[c][1]
 
-    free = [f"{'the ' if c == 'head_angle' else ''}{CRIT_SHORT[c]} by {val(c, 'out_of_reach')}" for c in JOINT_CRITERIA]
-    free = ", ".join(free[:-1]) + " and " + free[-1]
+    free = _and(f"{'the ' if c == 'head_angle' else ''}{CRIT_SHORT[c]} by {val(c, 'out_of_reach')}"
+                for c in JOINT_CRITERIA)
     held = ", ".join(val(c, "in_reach") for c in JOINT_CRITERIA)
     sign = {k: [np.sign(getattr(r[c, every], k)) for c in JOINT_CRITERIA] for k in ("in_reach", "out_of_reach",
                                                                                    "study")}
