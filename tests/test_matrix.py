@@ -1,6 +1,5 @@
 """The factorial study: the multirun path and pipeline.matrix agree, the cache serves reruns, failures are
 reported by their cell."""
-import json
 import os
 import subprocess
 import sys

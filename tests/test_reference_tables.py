@@ -2,7 +2,6 @@
 tests; they are the project's read-only copy (../shared/reference) transcribed, never edited."""
 from pathlib import Path
 
-import pandas as pd
 import pytest
 
 from pipeline import study
