@@ -60,3 +60,18 @@ def test_a_recliner_yielding_early_shows_the_k_joint_k_upper_interaction_with_th
     gain = {ku: _in_reach(ku, 1700.0)["head_angle"] - _in_reach(ku, 250.0)["head_angle"] for ku in ("soft", "stiff")}
     assert gain["soft"] < -5.0, gain  # behind a soft upper seatback the holding recliner keeps the headrest near
     assert gain["stiff"] - gain["soft"] > 10.0, gain
+
+
+# At the study's 700 N m the soft recliner eases the neck when the torso is held to the seatback: behind an upper
+# frame ten times the study's stiff one the thorax cannot sink away from the yielding seatback, the recliner caps
+# its force from about 60 ms and T1 goes back with the seatback, so the head turns less before and after it meets
+# the headrest. Behind the study's 350 N/cm the torso is not held so (README, "The recliner's sign"); this test keeps
+# the mechanism from being lost while that is worked on.
+def test_the_study_s_soft_recliner_eases_the_neck_when_the_torso_is_held_to_the_seatback():
+    held = ("design.k_upper.stiffness=350000",)
+    soft = sled(*IN_REACH, *held, "k_joint=soft").indicators
+    stiff = sled(*IN_REACH, *held, "k_joint=stiff").indicators
+    assert soft["recliner_plastic_final"] > 1.0 > abs(stiff["recliner_plastic_final"]), (soft, stiff)
+    assert stiff["head_angle"] > soft["head_angle"] + 3.0, (soft["head_angle"], stiff["head_angle"])
+    assert stiff["my_inf"] > soft["my_inf"] + 3.0, (soft["my_inf"], stiff["my_inf"])
+    assert soft["headrest_contact_time"] > stiff["headrest_contact_time"]  # it eases the neck although later
