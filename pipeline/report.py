@@ -51,7 +51,6 @@ from omegaconf import DictConfig, OmegaConf
 
 import models.schema  # noqa: F401  (registers the structured configs the composition needs)
 from models.indicators import STUDY_KEYS as CRITERIA
-from pipeline import report_figures as rf
 from pipeline.assumptions import ConventionError, collect, show_value
 from pipeline.cli import fail
 from pipeline.document import (UNIT_FORMATS, G, Bullets, Col, Document, Figure, Heading, Paragraph, Section, Table,
@@ -478,6 +477,7 @@ def conclusions_table(ctx: Context, judged: list[dict]) -> Table:
 
 def _headline(ctx: Context) -> Figure:
     """Main effects of every factor change, the study beside the model when there is a study to compare."""
+    from pipeline import report_figures as rf  # matplotlib only when the report draws
     m = ctx.matrix
     rows = []
     for c in CRITERIA:
@@ -917,6 +917,7 @@ def split_table(table: pd.DataFrame, factors) -> Table | None:
          about="the five criteria of every cell of the matrix, beside the study's Table 1 where the matrix is the "
                "study's design")
 def matrix_section(ctx: Context) -> list:
+    from pipeline import report_figures as rf  # matplotlib only when the report draws
     m = ctx.matrix
     fcols = {f: Col(FACTOR_SHORT.get(f, f), width=6) for f in m.factors}
     if not (m.is_study and ctx.study):
@@ -1118,6 +1119,7 @@ def _significance_alone(ctx: Context, sig: pd.DataFrame, order: dict, terms: lis
 @section("conclusions", "The study's four conclusions", about="how each of the study's four conclusions is judged "
          "on this model, with the effects that decide it for the model and for the study")
 def conclusions_section(ctx: Context) -> list:
+    from pipeline import report_figures as rf  # matplotlib only when the report draws
     if not (ctx.matrix.is_study and ctx.study):
         raise NotRun(f"the conclusions are the study's, and this matrix is not its design: "
                      f"{ctx.study_note or ctx.matrix.why_not}")
@@ -1653,6 +1655,7 @@ def _soft_yield(m_yield: float, soft: dict, stiff: dict) -> str:
          about="how the seatback joint acts in this model with a stiff upper and a soft lower seatback, from the "
                "time histories of the cells that differ only in the joint")
 def joint_mechanism(ctx: Context) -> list:
+    from pipeline import report_figures as rf  # matplotlib only when the report draws
     if not (ctx.matrix.is_study and ctx.study):
         raise NotRun(f"the pairs of cells are the study's design, and this matrix is not it: "
                      f"{ctx.study_note or ctx.matrix.why_not}")

@@ -23,24 +23,30 @@ import json
 import math
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+import pandas as pd
+from hydra import compose
+from omegaconf import DictConfig, OmegaConf
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-from hydra import compose  # noqa: E402
-from omegaconf import DictConfig, OmegaConf  # noqa: E402
-
-import models.schema  # noqa: E402,F401
-from models import minisled as ms  # noqa: E402
-from models.filters import column  # noqa: E402
-from models import neck_rigs as nr  # noqa: E402
-from models.schema import validate  # noqa: E402
-from pipeline.cli import atomic_output, check_sim, stage  # noqa: E402
+import models.schema  # noqa: F401
+from models import minisled as ms
+from models.filters import column
+from models import neck_rigs as nr
+from models.schema import validate
+from pipeline.cli import atomic_output, check_sim, stage
 
 ROOT = Path(__file__).resolve().parents[1]
 BIOFIDELIC_YAML = ROOT / "conf" / "neck" / "biofidelic.yaml"
+
+
+def _pyplot():
+    """matplotlib's pyplot on the Agg backend, imported when a figure is drawn (not for --help or a refusal)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
 
 
 def compose_variant(variant: str, dt: float = 5.0e-5):
@@ -275,6 +281,7 @@ def _reproduced(sep: dict) -> bool:
 
 
 def minisled_figures(out: Path, ch: dict, sep: dict) -> None:
+    plt = _pyplot()
     cols = {"production": "tab:blue", "locked": "tab:orange", "rigid": "tab:green"}
     necks = list(ch)
     fig, axs = plt.subplots(len(necks), len(ms.PEAKS), figsize=(4.2 * len(ms.PEAKS), 3.2 * len(necks)),
@@ -309,6 +316,7 @@ def minisled_figures(out: Path, ch: dict, sep: dict) -> None:
 
 
 def figures(out: Path, curves: dict, vc) -> None:
+    plt = _pyplot()
     cols = {"rid3": "tab:blue", "biofidelic": "tab:green", "hybrid3": "tab:red"}
     m = vc.mertz
     # Mertz
@@ -382,6 +390,7 @@ def _until_return(df):
 
 
 def _save(fig, stem: Path):
+    plt = _pyplot()
     fig.tight_layout()
     fig.savefig(stem.with_suffix(".png"), dpi=110)
     fig.savefig(stem.with_suffix(".svg"))

@@ -19,20 +19,16 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
-import matplotlib
+import numpy as np
+import pandas as pd
+from hydra import compose
+from omegaconf import DictConfig
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-import pandas as pd  # noqa: E402
-from hydra import compose  # noqa: E402
-from omegaconf import DictConfig  # noqa: E402
-
-import models.schema  # noqa: E402,F401
-from models import rigs  # noqa: E402
-from models.filters import column  # noqa: E402
-from models.scene import InstabilityError, Scene  # noqa: E402
-from pipeline.cli import Refusal, atomic_output, check_sim, stage  # noqa: E402
+import models.schema  # noqa: F401
+from models import rigs
+from models.filters import column
+from models.scene import InstabilityError, Scene
+from pipeline.cli import Refusal, atomic_output, check_sim, stage
 
 FILTERED = {"oc_my", "oc_fx", "c7t1_my", "c7t1_fx"}  # compared on their filtered channels (models.filters)
 CHANNELS = [  # (channel, label, how its peak is read)
@@ -52,6 +48,16 @@ CHANNELS = [  # (channel, label, how its peak is read)
 ]
 
 
+def _pyplot():
+    """matplotlib's pyplot on the Agg backend, imported when a figure is drawn (not for --help or a refusal)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
 def with_totals(df: pd.DataFrame) -> pd.DataFrame:
     """Per-part seatback loads: the advanced model splits them between plane and beam."""
     df = df.copy()
@@ -61,6 +67,7 @@ def with_totals(df: pd.DataFrame) -> pd.DataFrame:
 
 
 def _components_figure(all_curves, path):
+    plt = _pyplot()
     names = sorted({n for c in all_curves.values() for n in c})
     fig, ax = plt.subplots(1, len(names), figsize=(4.2 * len(names), 4))
     for a, name in zip(np.atleast_1d(ax), names):
@@ -87,6 +94,7 @@ def _peak(df, ch, how):
 
 
 def sled(results, severity, path) -> list:
+    plt = _pyplot()
     fig, ax = plt.subplots(4, 4, figsize=(18, 14), sharex=True)
     rows = []
     for a, (ch, label, how) in zip(ax.flat, CHANNELS):
