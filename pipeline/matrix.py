@@ -42,7 +42,7 @@ from pipeline.cells import (Interrupted, Progress, cell_overrides, cells, compos
                             flat_design, from_cache, gather, run_cells)  # (re-exported: defined here before)
 from pipeline.cli import (Refusal, atomic_output, check_choice, check_file, check_n_jobs, check_overrides, check_sim,
                           fail, stage, warn)
-from pipeline.study import CRITERIA, FACTORS, REFERENCE
+from pipeline.study import CRITERIA, FACTORS, REFERENCE, headrest_met
 
 ROOT = Path(__file__).resolve().parents[1]
 STUDY = {k: list(v) for k, v in FACTORS.items()}  # the study's four factors at its levels
@@ -349,8 +349,7 @@ def main(mcfg: DictConfig) -> None:
                              save_index, "1", "matrix, headrest out of reach")
         failed += [dict(f, cell=[*f["cell"], f"design.d_x.distance={reach}"]) for f in ffail]
         free = table(design, fr).assign(headrest_distance=float(reach))  # m behind the head, as run
-        touched = free.loc[free["headrest_contact_time"].notna(), "test"].tolist() \
-            if "headrest_contact_time" in free else []
+        touched = headrest_met(free)
         if touched:
             warn(f"out_of_reach = {reach} m: the head still reached the headrest in test(s) "
                  f"{', '.join(map(str, touched))}; out_of_reach.csv is not the matrix without the headrest")

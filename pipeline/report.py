@@ -56,7 +56,7 @@ from pipeline.cli import fail
 from pipeline.document import (UNIT_FORMATS, G, Bullets, Col, Document, Figure, Heading, Paragraph, Section, Table,
                                fmt, quantity)
 from pipeline.space import NEAR_BOUND, at_bound, bound_positions, near_bound
-from pipeline.study import FACTORS, SIGNIFICANT, VERY_SIGNIFICANT, MatrixError
+from pipeline.study import FACTORS, SIGNIFICANT, VERY_SIGNIFICANT, MatrixError, headrest_met
 from pipeline.study import REFERENCE as STUDY_TABLES
 from pipeline.study import terms as study_terms
 from pipeline.study import main_effects as study_main_effects
@@ -1224,8 +1224,7 @@ def reach_effects(ctx: Context) -> tuple[pd.DataFrame, float]:
     t = ctx.matrix.table
     if "headrest_distance" not in free or sorted(free["test"]) != sorted(t["test"]):
         raise NotRun(f"{p} is not of {ctx.matrix.path} (its cells differ): rerun pipeline.matrix")
-    touched = free.loc[free["headrest_contact_time"].notna(), "test"].tolist() \
-        if "headrest_contact_time" in free else []
+    touched = headrest_met(free)
     if touched:
         raise NotRun(f"{p}: the head still reached the headrest in test(s) {', '.join(map(str, touched))}, so it is "
                      "not the matrix without the headrest; rerun pipeline.matrix with a larger out_of_reach")

@@ -48,6 +48,12 @@ def factor_columns(columns) -> list[str]:
     return [c for c in cols[:first] if c != "test"]
 
 
+def headrest_met(df: pd.DataFrame) -> list:
+    """The tests of a matrix table in which the head met the headrest (a `headrest_contact_time`); none when the
+    table has no such column. The matrix without the headrest (out_of_reach.csv) must have none."""
+    return df.loc[df["headrest_contact_time"].notna(), "test"].tolist() if "headrest_contact_time" in df else []
+
+
 def design_of(df: pd.DataFrame) -> dict[str, tuple]:
     """factor -> levels of a matrix table. The study's four factors in its order at its levels (a level it does not
     have is refused by `validate`); any other factor (pulse.scale, a config key, a group the study does not vary)
