@@ -37,7 +37,7 @@ import numpy as np
 import pandas as pd
 from omegaconf import DictConfig
 
-from pipeline.cli import Refusal, stage
+from pipeline.cli import Refusal, pyplot, stage
 from pipeline.study import (CRITERIA, FACTORS, PAIRS, SIGNIFICANT, TERMS, VERY_SIGNIFICANT,  # noqa: F401
                             MatrixError, analyse, anova_table, design_of, effects, level, load_matrix, validate)
 
@@ -58,10 +58,7 @@ def metrics(sig: pd.DataFrame) -> dict:
 
 
 def plot_main_effects(eff: pd.DataFrame, path: Path, factors: dict = FACTORS) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     fig, axes = plt.subplots(1, len(CRITERIA), figsize=(4 * len(CRITERIA), 4), constrained_layout=True)
     x = np.arange(len(factors))
@@ -89,10 +86,7 @@ def plot_interactions(df: pd.DataFrame, path: Path) -> None:
     """Cell means of every pair of factors of a validated table (nothing to draw for a single factor)."""
     import itertools
 
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     factors = design_of(df)
     pairs = list(itertools.combinations(factors, 2))

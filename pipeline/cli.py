@@ -19,6 +19,9 @@
 `atomic_output(dir)` is the one way the apps write an output directory: into a temporary directory beside it,
 moved in entry by entry once every output exists (entries of the same name are replaced, others kept), so a
 failed or interrupted run leaves the previous outputs as they were and no partial file.
+
+`pyplot()` is matplotlib's pyplot on the Agg backend, imported by the drawing function that calls it, so that
+`--help`, a refusal and a stage that draws nothing never load matplotlib.
 """
 from __future__ import annotations
 
@@ -621,3 +624,13 @@ def check_sim(cfg, where: str = "", ctx: Context | None = None) -> None:
     name = ctx.choices.get("pulse") if ctx is not None else None
     for w in pulse.warnings(cfg.pulse, float(cfg.solver.duration), name=name):
         warn(w)
+
+
+def pyplot():
+    """matplotlib's pyplot on the Agg backend, imported when a figure is drawn (not for --help or a refusal)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt

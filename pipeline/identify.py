@@ -39,7 +39,7 @@ import models.schema  # noqa: F401  (registers the structured configs the cells 
 from models.indicators import STUDY_KEYS as CRITERIA
 from pipeline import study
 from pipeline.cells import Evaluator, Interrupted, check_parameters, end_interrupted
-from pipeline.cli import Refusal, atomic_output, stage
+from pipeline.cli import Refusal, atomic_output, pyplot, stage
 from pipeline.space import NEAR_BOUND, Space, at_bound, near_bound
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -245,10 +245,7 @@ def _rigs(fixed, space, vals, tol, settings) -> tuple[bool, list]:
 
 
 def _figure(full: pd.DataFrame, table1: pd.DataFrame, path: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     ref = table1.set_index("test")
     fig, axes = plt.subplots(1, len(CRITERIA), figsize=(15, 3.4))

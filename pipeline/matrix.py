@@ -41,7 +41,7 @@ import models.schema  # noqa: F401  (registers the structured configs the cells 
 from pipeline.cells import (Interrupted, Progress, cell_overrides, cells, compose_cell, conf_digest,  # noqa: F401
                             flat_design, from_cache, gather, run_cells)  # (re-exported: defined here before)
 from pipeline.cli import (Refusal, atomic_output, check_choice, check_file, check_n_jobs, check_overrides, check_sim,
-                          fail, stage, warn)
+                          fail, pyplot, stage, warn)
 from pipeline.study import CRITERIA, FACTORS, REFERENCE, headrest_met
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -131,10 +131,7 @@ def compare(df: pd.DataFrame, design: dict, reference: Path, out: Path, tmp: Pat
 def _no_comparison(tmp: Path, why: str) -> None:
     """Say why the comparison with Table 1 is skipped; its outputs are written empty (DVC's outs of the stage,
     and no stale comparison of an earlier design is left beside the new table)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     print(f"matrix: {why}; comparison with Table 1 skipped", file=sys.stderr)
     pd.DataFrame(columns=["test", *STUDY] + [c for k in CRITERIA for c in (k, f"{k}_study")]).to_csv(
@@ -150,10 +147,7 @@ def _no_comparison(tmp: Path, why: str) -> None:
 
 
 def _figure(m, eff, metrics, path):
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     fig, ax = plt.subplots(2, 5, figsize=(20, 8))
     for j, crit in enumerate(CRITERIA):

@@ -46,7 +46,8 @@ from omegaconf import DictConfig, ListConfig, OmegaConf
 import models.schema  # noqa: F401  (registers the structured configs the points compose)
 from models.indicators import STUDY_KEYS
 from pipeline import gsa
-from pipeline.cli import Refusal, atomic_output, check_choice, check_n_jobs, check_overrides, check_sim, stage, warn
+from pipeline.cli import (Refusal, atomic_output, check_choice, check_n_jobs, check_overrides, check_sim, pyplot,
+                          stage, warn)
 
 ROOT = Path(__file__).resolve().parents[1]
 MAX_PARAMETERS = 12
@@ -458,17 +459,8 @@ def optimum_table(res: dict, outputs: list[str], rating) -> pd.DataFrame:
 
 
 # ----------------------------------------------------------------------------- figures
-def _plt():
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
 def fig_indices(idx: pd.DataFrame, method: str, names, outputs, path: Path) -> None:
-    plt = _plt()
+    plt = pyplot()
     outs = [o for o in outputs if o in set(idx["output"])]
     n = max(len(outs), 1)
     cols = min(5, n)
@@ -506,7 +498,7 @@ def fig_indices(idx: pd.DataFrame, method: str, names, outputs, path: Path) -> N
 
 def fig_interactions(idx: pd.DataFrame, names, outputs, path: Path) -> None:
     """Sobol second-order indices S2 of every output as a matrix over the parameter pairs."""
-    plt = _plt()
+    plt = pyplot()
     s2 = idx[idx["index"] == "S2"]
     outs = [o for o in outputs if o in set(s2["output"])]
     n = max(len(outs), 1)
@@ -535,7 +527,7 @@ def fig_interactions(idx: pd.DataFrame, names, outputs, path: Path) -> None:
 
 
 def fig_surface(surface: gsa.Surface, outputs, path: Path) -> None:
-    plt = _plt()
+    plt = pyplot()
     outs = [o for o in outputs if o in surface.cv_points]
     n = max(len(outs), 1)
     cols = min(5, n)
@@ -564,7 +556,7 @@ def design_map(res, space: gsa.Space, a: str, b: str, at_unit: np.ndarray, grid:
                optimum_unit=None) -> dict:
     """Contours of every limited criterion over parameters a, b (the others at `at_unit`), the limit's line,
     the region meeting all the limits, the simulated points (their projection) drawn on each panel."""
-    plt = _plt()
+    plt = pyplot()
     ia, ib = space.names.index(a), space.names.index(b)
     g = np.linspace(0.0, 1.0, grid)
     ua, ub = np.meshgrid(g, g)

@@ -37,7 +37,7 @@ from models.indicators import STUDY_KEYS as CRITERIA
 from pipeline import study
 from pipeline import gsa
 from pipeline.cells import Evaluator, Interrupted, check_parameters, end_interrupted
-from pipeline.cli import Refusal, atomic_output, check_overrides, check_sim, stage
+from pipeline.cli import Refusal, atomic_output, check_overrides, check_sim, pyplot, stage
 from pipeline.space import Space
 
 # the study's stated values (its design factors, the RID geometry) are what the trends are of: never varied
@@ -122,10 +122,7 @@ def headline(eff: pd.DataFrame, points: int, failed: int, robust: float) -> dict
 
 
 def _figure(eff: pd.DataFrame, path: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     factors = list(study.FACTORS)
     fig, axes = plt.subplots(1, len(CRITERIA), figsize=(12, 4.0), sharey=True)

@@ -33,20 +33,10 @@ from models import minisled as ms
 from models.filters import column
 from models import neck_rigs as nr
 from models.schema import validate
-from pipeline.cli import atomic_output, check_sim, stage
+from pipeline.cli import atomic_output, check_sim, pyplot, stage
 
 ROOT = Path(__file__).resolve().parents[1]
 BIOFIDELIC_YAML = ROOT / "conf" / "neck" / "biofidelic.yaml"
-
-
-def _pyplot():
-    """matplotlib's pyplot on the Agg backend, imported when a figure is drawn (not for --help or a refusal)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def compose_variant(variant: str, dt: float = 5.0e-5):
@@ -281,7 +271,7 @@ def _reproduced(sep: dict) -> bool:
 
 
 def minisled_figures(out: Path, ch: dict, sep: dict) -> None:
-    plt = _pyplot()
+    plt = pyplot()
     cols = {"production": "tab:blue", "locked": "tab:orange", "rigid": "tab:green"}
     necks = list(ch)
     fig, axs = plt.subplots(len(necks), len(ms.PEAKS), figsize=(4.2 * len(ms.PEAKS), 3.2 * len(necks)),
@@ -316,7 +306,7 @@ def minisled_figures(out: Path, ch: dict, sep: dict) -> None:
 
 
 def figures(out: Path, curves: dict, vc) -> None:
-    plt = _pyplot()
+    plt = pyplot()
     cols = {"rid3": "tab:blue", "biofidelic": "tab:green", "hybrid3": "tab:red"}
     m = vc.mertz
     # Mertz
@@ -390,7 +380,7 @@ def _until_return(df):
 
 
 def _save(fig, stem: Path):
-    plt = _pyplot()
+    plt = pyplot()
     fig.tight_layout()
     fig.savefig(stem.with_suffix(".png"), dpi=110)
     fig.savefig(stem.with_suffix(".svg"))

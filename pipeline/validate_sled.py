@@ -28,7 +28,7 @@ import models.schema  # noqa: F401
 from models import rigs
 from models.filters import column
 from models.scene import InstabilityError, Scene
-from pipeline.cli import Refusal, atomic_output, check_sim, stage
+from pipeline.cli import Refusal, atomic_output, check_sim, pyplot, stage
 
 FILTERED = {"oc_my", "oc_fx", "c7t1_my", "c7t1_fx"}  # compared on their filtered channels (models.filters)
 CHANNELS = [  # (channel, label, how its peak is read)
@@ -48,16 +48,6 @@ CHANNELS = [  # (channel, label, how its peak is read)
 ]
 
 
-def _pyplot():
-    """matplotlib's pyplot on the Agg backend, imported when a figure is drawn (not for --help or a refusal)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    return plt
-
-
 def with_totals(df: pd.DataFrame) -> pd.DataFrame:
     """Per-part seatback loads: the advanced model splits them between plane and beam."""
     df = df.copy()
@@ -67,7 +57,7 @@ def with_totals(df: pd.DataFrame) -> pd.DataFrame:
 
 
 def _components_figure(all_curves, path):
-    plt = _pyplot()
+    plt = pyplot()
     names = sorted({n for c in all_curves.values() for n in c})
     fig, ax = plt.subplots(1, len(names), figsize=(4.2 * len(names), 4))
     for a, name in zip(np.atleast_1d(ax), names):
@@ -94,7 +84,7 @@ def _peak(df, ch, how):
 
 
 def sled(results, severity, path) -> list:
-    plt = _pyplot()
+    plt = pyplot()
     fig, ax = plt.subplots(4, 4, figsize=(18, 14), sharex=True)
     rows = []
     for a, (ch, label, how) in zip(ax.flat, CHANNELS):
