@@ -254,6 +254,8 @@ stages:
           - surface
           - maps
           - objective
+          - indicators
+          - compare
     outs:
       - outputs/sensitivity/samples.csv:
           cache: false
@@ -266,6 +268,8 @@ stages:
       - outputs/sensitivity/surface.csv:
           cache: false
       - outputs/sensitivity/optimum.csv:
+          cache: false
+      - outputs/sensitivity/breakdown.csv:
           cache: false
       - outputs/sensitivity/maps:
           cache: false

@@ -51,5 +51,17 @@ maps:
   at: {}             # values of the parameters a map holds (name: value); the others at the optimum
                      # (optimise=true) or at the centre of their range
 optimise: false      # true: the surface's optimum within the bounds, subject to the limits, checked by a sled run
-objective: rating    # rating (maximise the rating's points) or an output to minimise (e.g. nic, my_inf)
+objective: rating    # rating (maximise the rating's points), indicators (minimise the indicators' sum below) or an
+                     # output to minimise (e.g. nic, my_inf)
+# objective=indicators minimises the sum over these outputs of each one over its mean over the samples (each
+# indicator weighs by its size relative to its mean, so none counts more for its unit): the study's five indicators
+indicators: [head_angle, my_inf, fx_inf, my_sup, fx_sup]
+compare:             # optimise=true: the rating's criteria are not the study's indicators, so the two objectives
+                     # may want different seats. Each objective here is optimised too, on the same surfaces, and
+                     # checked by a sled run; every optimum's run is rated criterion by criterion (breakdown.csv)
+  objectives: [indicators]
+  swap: [upper_frame]  # and the first optimum run with each of these parameters at each compared optimum's value
+                       # and at the end of its range farther from the optimum (one sled run each): the criteria
+                       # that one parameter moves, the others held (a name that is not a parameter of the space
+                       # is not swapped, as `hold`)
 output_dir: outputs/sensitivity

@@ -48,7 +48,7 @@ from pipeline.frame.app import stage
 from pipeline.frame.checks import check_choice, check_n_jobs, check_option, check_overrides, check_sim
 from pipeline.frame.messages import Refusal, warn
 from pipeline.frame.output import atomic_output
-from pipeline.study import gsa
+from pipeline.study import gsa, gsa_compare
 from pipeline.study.evaluators import FunctionEvaluator, Parameters, SledEvaluator, load_function
 from pipeline.study.gsa_figures import design_map, fig_indices, fig_interactions, fig_surface
 from pipeline.study.space import Space
@@ -208,11 +208,18 @@ def _check_outputs(cfg) -> None:
     if crit is not None and str(crit) != "all":
         for c in check_list_names("ratings.criteria", crit, list(rating["criteria"])):
             pass
-    obj = str(cfg.objective)
-    if obj != "rating" and obj not in known:
-        close = difflib.get_close_matches(obj, known + ["rating"], n=1)
-        raise Refusal(f"objective = {obj}: unknown" + (f" (did you mean {close[0]}?)" if close else "")
-                      + "; accepted: rating (the rating's points, maximised) or an output to minimise, e.g. my_inf")
+    for where, obj in [("objective", str(cfg.objective))] + [(f"compare.objectives[{i}]", str(o)) for i, o in
+                                                              enumerate(cfg.compare.objectives)]:
+        if obj not in ("rating", gsa_compare.INDICATORS) and obj not in known:
+            close = difflib.get_close_matches(obj, known + ["rating", gsa_compare.INDICATORS], n=1)
+            raise Refusal(f"{where} = {obj}: unknown" + (f" (did you mean {close[0]}?)" if close else "")
+                          + "; accepted: rating (the rating's points, maximised), indicators (the sum of each of "
+                          "`indicators` over its mean, minimised) or an output to minimise, e.g. my_inf")
+    for i, o in enumerate(cfg.indicators):
+        if str(o) not in known:
+            raise Refusal(f"indicators[{i}] = {o}: unknown output; accepted: {', '.join(known)}")
+    if not cfg.indicators:
+        raise Refusal(f"indicators: empty; give the outputs of the indicators' sum, e.g. [{', '.join(STUDY_KEYS)}]")
 
 
 def _check_common(cfg, ctx) -> tuple[list, object]:
@@ -295,7 +302,8 @@ def run(cfg, evaluator, space: Space, outputs: list[str], rating: dict | None) -
     if rating is not None:
         lims, groups = gsa.limits(rating, str(cfg.ratings.limit), None if cfg.ratings.criteria in (None, "all")
                                   else list(cfg.ratings.criteria))
-    fitted = list(dict.fromkeys(outputs + [lm.key for lm in lims] +
+    ind = [str(k) for k in cfg.indicators] if cfg.optimise and rating is not None else []  # the sum's terms
+    fitted = list(dict.fromkeys(outputs + [lm.key for lm in lims] + ind +
                                 ([str(cfg.objective)] if str(cfg.objective) in y.columns else []) +
                                 ([c["key"] for c in rating["criteria"].values() if c["hpl"] is not None]
                                  if rating is not None else [])))
@@ -317,7 +325,9 @@ def run(cfg, evaluator, space: Space, outputs: list[str], rating: dict | None) -
         held = {space.names.index(k): float(space.unit(np.where(np.array(space.names) == k, float(v), space.lo))
                                               [space.names.index(k)])
                 for k, v in (cfg.get("hold") or {}).items() if k in space.names}
-        best = gsa.optimum(surface, space.d, obj, lims, groups, rating, seed=int(s.seed), fixed=held)
+        means = gsa_compare.indicator_means(ind, y)
+        best = gsa.optimum(surface, space.d, obj, lims, groups, rating, seed=int(s.seed), fixed=held,
+                           derived=gsa_compare.derived(means))
         best["held"] = {space.names[i]: float(space.values(np.full(space.d, u))[i]) for i, u in held.items()}
         v = gsa.round6(space.values(best["unit"]))
         yv, fl = evaluator.evaluate(v[None, :])
@@ -325,7 +335,13 @@ def run(cfg, evaluator, space: Space, outputs: list[str], rating: dict | None) -
         if rating is not None and len(yv):
             best["simulated_feasible"] = bool(gsa.feasible(gsa.margins(yv, lims), groups)[0])
             best["simulated_points"] = float(gsa.points_fast(yv, rating)[0])
+            if obj == gsa_compare.INDICATORS:
+                best["simulated"][obj] = float(gsa.indicator_sum(yv, means)[0])
+                best["error_indicators"] = surface.derived_cv(ind, lambda df: gsa.indicator_sum(df, means))
         res["optimum"] = best
+        if rating is not None and len(yv) and len(cfg.compare.objectives):
+            res["compare"] = gsa_compare.compare(res, cfg, space, evaluator, rating, means, held)
+            res["compare_summary"] = gsa_compare.summary(res["compare"], means)
     return res
 
 
@@ -343,6 +359,11 @@ def optimum_table(res: dict, outputs: list[str], rating) -> pd.DataFrame:
         p = float(gsa.points_fast(pd.DataFrame([best["predicted"]]), rating)[0])
         e, sim = surface.error("rating_points"), best["simulated_points"]
         rows.append({"output": "rating_points", "predicted": p, "error95": e, "simulated": sim,
+                     "difference": sim - p, "within_error": bool(abs(sim - p) <= e), "limit": math.nan})
+    if best.get("error_indicators") is not None:  # objective=indicators: the sum, its error from the folds
+        p, e = float(best["objective"]), float(best["error_indicators"][2]["err95"])
+        sim = best["simulated"][gsa_compare.INDICATORS]
+        rows.append({"output": gsa_compare.INDICATORS, "predicted": p, "error95": e, "simulated": sim,
                      "difference": sim - p, "within_error": bool(abs(sim - p) <= e), "limit": math.nan})
     return pd.DataFrame(rows)
 
@@ -442,6 +463,8 @@ def _metrics(cfg, ev, space, res, outputs, rating) -> dict:
                              "points_meeting_all": int(res["samples"]["meets_limits"].sum())}
     if res.get("optimum"):
         metrics["optimum"] = _optimum_metrics(res, outputs, rating, space)
+    if res.get("compare_summary"):
+        metrics["compare"] = res["compare_summary"]
     return metrics
 
 
@@ -456,6 +479,8 @@ def _write(cfg, res, space, outputs, rating, metrics, tmp: Path) -> None:
         pd.DataFrame(res["failed"]).to_csv(tmp / "failed.csv", index=False)
     if res.get("optimum"):
         optimum_table(res, outputs, rating).to_csv(tmp / "optimum.csv", index=False, float_format="%.6g")
+    if res.get("compare"):
+        res["compare"]["breakdown"].to_csv(tmp / "breakdown.csv", index=False, float_format="%.6g")
     fig_indices(res["indices"], m.name, space.names, outputs, tmp / "indices.png")
     fig_surface(res["surface"], outputs, tmp / "surface.png")
     if m.name == "sobol" and m.second_order:
@@ -505,6 +530,7 @@ def main(cfg: DictConfig) -> None:
     t_write = time.time()
     m = cfg.method
     stale = (() if res["failed"] else ("failed.csv",)) + (() if res.get("optimum") else ("optimum.csv",)) + \
+        (() if res.get("compare") else ("breakdown.csv",)) + \
         (() if m.name == "sobol" and m.second_order else ("interactions.png",))
     with atomic_output(out, remove=stale) as tmp:
         _write(cfg, res, pp.space, outputs, rating, metrics, tmp)

@@ -228,17 +228,25 @@ class Surface:
             out[o] = np.maximum(p, 0.0) if o in self.nonneg else p
         return pd.DataFrame(out)
 
-    def derived(self, name: str, keys: list, fn) -> None:
-        """The cross-validated error of a function of several outputs (the rating's points of the criteria
-        surfaces): fn(DataFrame of keys) on the folds' predictions against fn on the simulated values. Needs
-        the keys' cross-validation on the same points (no output missing where another is present)."""
+    def derived_cv(self, keys: list, fn):
+        """(values, cross-validated predictions, error row) of a function of several outputs (the rating's points
+        of the criteria surfaces): fn(DataFrame of keys) on the folds' predictions against fn on the simulated
+        values; None unless the keys were cross-validated on the same points (no output missing where another
+        is present)."""
         if not keys or any(k not in self.cv_points for k in keys) or \
                 len({len(self.cv_points[k][0]) for k in keys}) != 1:
-            return
+            return None
         truth = fn(pd.DataFrame({k: self.cv_points[k][0] for k in keys}))
         pred = fn(pd.DataFrame({k: self.cv_points[k][1] for k in keys}))
-        self.cv_points[name] = (truth, pred)
-        row = {"output": name, **_cv_row(truth, pred)}
+        return truth, pred, _cv_row(truth, pred)
+
+    def derived(self, name: str, keys: list, fn) -> None:
+        """derived_cv's error of a function of several outputs, kept as the error of output `name`."""
+        cv = self.derived_cv(keys, fn)
+        if cv is None:
+            return
+        self.cv_points[name] = cv[:2]
+        row = {"output": name, **cv[2]}
         self.cv = pd.concat([self.cv[self.cv["output"] != name], pd.DataFrame([row])], ignore_index=True)
 
     def error(self, out: str) -> float:
@@ -341,6 +349,29 @@ def rating_points(values: pd.DataFrame, rating: dict) -> np.ndarray:
     return np.array(pts, float)
 
 
+def indicator_sum(values: pd.DataFrame, means: dict) -> np.ndarray:
+    """The study's indicators as one number to minimise: the sum over `means`' outputs of each output over its
+    mean (each indicator counts by its size relative to its mean, so that no unit weighs more than another)."""
+    return sum(values[k].to_numpy(float) / float(m) for k, m in means.items())
+
+
+def breakdown(values: dict, rating: dict) -> list[dict]:
+    """The rating of one run by criterion (models.ratings.rate): each criterion's value in its limit's unit, its
+    sliding-scale limits, its points and its margin to the capping limit ((capping - value) / capping, < 0: over)."""
+    from models.ratings import rate
+
+    keys = {c["key"] for c in rating["criteria"].values()}
+    crit = {k: (float(values[k]) if k in values and np.isfinite(values[k]) else None) for k in keys}
+    rows = []
+    for name, r in rate(crit, rating)["criteria"].items():
+        cap = r["capping"]
+        rows.append({"criterion": name, "key": r["key"], "value": r["value"], "unit": r["unit"], "hpl": r["hpl"],
+                     "lpl": r["lpl"], "capping": cap, "points": r["points"], "max_points": r["max_points"],
+                     "capping_margin": (cap - r["value"]) / abs(cap) if cap and r["value"] is not None
+                     else math.nan})
+    return rows
+
+
 def points_fast(values: pd.DataFrame, rating: dict) -> np.ndarray:
     """rating_points, vectorised over rows (the sliding scale of the scored criteria)."""
     from models.criteria import UNITS
@@ -358,17 +389,25 @@ def points_fast(values: pd.DataFrame, rating: dict) -> np.ndarray:
 
 # ----------------------------------------------------------------------------- optimum
 def optimum(surface: Surface, d: int, objective: str, lims: list[Limit], groups, rating: dict | None = None,
-            candidates: int = 4096, starts: int = 5, seed: int = 0, fixed: dict | None = None) -> dict:
-    """The point of the unit box minimising `objective` (an output, or "rating": minus the rating's points) on
-    the surface, subject to the limits; where no candidate meets them, the point of least violation. `fixed`:
+            candidates: int = 4096, starts: int = 5, seed: int = 0, fixed: dict | None = None,
+            derived: dict | None = None) -> dict:
+    """The point of the unit box minimising `objective` (an output, "rating": minus the rating's points, or a
+    name of `derived`: {name: (keys, fn(DataFrame of the keys' predictions) -> values to minimise)}) on the
+    surface, subject to the limits; where no candidate meets them, the point of least violation. `fixed`:
     {parameter index: unit value} held. Returns {unit, predicted (outputs), objective, feasible, violation}."""
     from scipy.optimize import minimize
     from scipy.stats import qmc
 
     fixed = fixed or {}
+    derived = dict(derived or {})
+    if objective == "rating":
+        derived["rating"] = ([c["key"] for c in rating["criteria"].values() if c["hpl"] is not None],
+                             lambda p: -points_fast(p, rating))
     free = [i for i in range(d) if i not in fixed]
-    need = sorted({lm.key for lm in lims} | ({objective} if objective != "rating" else
-                                            {c["key"] for c in rating["criteria"].values() if c["hpl"] is not None}))
+    need = sorted({lm.key for lm in lims} | (set(derived[objective][0]) if objective in derived else {objective}))
+
+    def score(pred):
+        return derived[objective][1](pred) if objective in derived else pred[objective].to_numpy(float)
 
     def full(z):
         z = np.atleast_2d(z)
@@ -380,7 +419,7 @@ def optimum(surface: Surface, d: int, objective: str, lims: list[Limit], groups,
 
     def evaluate(z):
         pred = surface.predict(full(z), need)
-        f = -points_fast(pred, rating) if objective == "rating" else pred[objective].to_numpy(float)
+        f = score(pred)
         m = margins(pred, lims)
         return f, m
 
@@ -421,7 +460,7 @@ def optimum(surface: Surface, d: int, objective: str, lims: list[Limit], groups,
     _, zz, okz, vz = best
     u = full(zz)[0]
     pred = surface.predict(u[None, :])
-    obj = float(-points_fast(pred, rating)[0]) if objective == "rating" else float(pred[objective].iloc[0])
+    obj = float(score(pred)[0])
     return {"unit": u, "predicted": pred.iloc[0].to_dict(), "objective": obj, "feasible": okz, "violation": vz,
             "candidates_feasible": float(ok.mean())}
 
