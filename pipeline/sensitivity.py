@@ -113,9 +113,12 @@ def _check_parameters(cfg):
     for name, p in params.items():
         if not isinstance(p, DictConfig):
             raise Refusal(f"parameters.{name} = {p}: give a mapping with keys (or blend) and bounds")
-        unknown = sorted(set(p) - {"keys", "blend", "bounds", "unit", "reason"})
+        unknown = sorted(set(p) - {"keys", "blend", "bounds", "unit", "reason", "label"})
         if unknown:
-            raise Refusal(f"parameters.{name}: unknown field {unknown[0]}; accepted: keys, blend, bounds, unit, reason")
+            raise Refusal(f"parameters.{name}: unknown field {unknown[0]}; accepted: keys, blend, bounds, unit, reason, "
+                          "label")
+        if "label" in p and not (isinstance(p.label, str) and p.label.strip()):
+            raise Refusal(f"parameters.{name}.label = {p.label}: give the reader's name of the parameter (text)")
         b = list(p.get("bounds") or [])
         if len(b) != 2 or not all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
                                   for v in b) or not b[0] < b[1]:

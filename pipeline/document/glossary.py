@@ -2,7 +2,8 @@
 model's from the `label:` of its YAML (conf/neck/<name>.yaml, conf/seatback/<name>.yaml), a criterion's from the
 criteria registry (models.criteria.NAMES, its @criterion's `name`), a rated criterion's from the registry entry
 of the output it rates (conf/ratings/euroncap.yaml `key`), the study's five indicators' from models.indicators
-(LABELS), its four factors' from pipeline.study.design (FACTOR_LABELS). A name without a label is shown as it is.
+(LABELS), its four factors' from pipeline.study.design (FACTOR_LABELS), a sensitivity parameter's from the
+`label:` of its entry in conf/space/<space>.yaml. A name without a label is shown as it is.
 """
 from __future__ import annotations
 
@@ -30,26 +31,44 @@ def seatback(name: str) -> str:
     return variant("seatback", name)
 
 
+AXES = {"fx": "Fx", "fz": "Fz", "my": "My", "pos": "(+)", "neg": "(−)"}  # how a rating's criterion name writes them
+
+
 def criterion(key: str) -> str:
-    """The reader's name of a registered criterion's output (oc_fx_max -> "upper neck Fx+")."""
+    """The reader's name of a registered criterion's output (oc_fx_max -> "upper neck Fx+"); an output the registry
+    does not name, by the name of the rating criterion that reads it (c7t1_my_max -> lower_neck_my_flexion ->
+    "lower neck My flexion"), else the key with spaces."""
     from models.criteria import NAMES
 
-    return NAMES.get(key, key.replace("_", " "))
+    if key in NAMES:
+        return NAMES[key]
+    name = _rated_names().get(key)
+    return " ".join(AXES.get(w, w) for w in name.split("_")) if name else key.replace("_", " ")
 
 
-# the sensitivity's parameters (conf/space/*.yaml) in the reader's words, until their YAML carries a `label:`
-PARAMETER_NAMES = {"recliner_yield": "recliner yield", "headrest_distance": "head-to-headrest distance",
-                   "upper_frame": "upper frame stiffness", "lower_frame_scale": "lower frame curve level",
-                   "headrest_support": "headrest support stiffness", "delta_v": "pulse delta-v"}
+@functools.cache
+def _rated_names() -> dict:
+    """output key -> the name of the rating criterion that reads it (conf/ratings/euroncap.yaml)."""
+    cfg = OmegaConf.to_container(OmegaConf.load(CONF / "ratings" / "euroncap.yaml"))
+    return {c["key"]: n for sev in cfg["severities"].values() for n, c in sev["criteria"].items()}
 
 
-def parameter(name: str, space: str = "seat") -> str:
-    """The reader's name of a sensitivity parameter: the `label:` of its entry in conf/space/<space>.yaml, else
-    `PARAMETER_NAMES`, else the name with spaces."""
-    path = CONF / "space" / f"{space}.yaml"
-    entry = (OmegaConf.load(path).get(name) if path.is_file() else None) or {}
-    label = entry.get("label") if hasattr(entry, "get") else None
-    return str(label) if label else PARAMETER_NAMES.get(name, name.replace("_", " "))
+def parameter(name: str) -> str:
+    """The reader's name of a sensitivity parameter: the `label:` of its entry in a parameter space of conf/space/
+    (a parameter named as one of the study's factors, e.g. space=study's k_upper, without one: the factor's name),
+    else the name with spaces."""
+    from pipeline.study.design import FACTOR_LABELS
+
+    for path in sorted((CONF / "space").glob("*.yaml")):
+        entry = _space(path).get(name)
+        if isinstance(entry, dict) and entry.get("label"):
+            return str(entry["label"])
+    return factor(name) if name in FACTOR_LABELS else name.replace("_", " ")
+
+
+@functools.cache
+def _space(path: Path) -> dict:
+    return OmegaConf.to_container(OmegaConf.load(path)) or {}
 
 
 def output(key: str) -> str:

@@ -9,7 +9,9 @@ import numpy as np
 import pandas as pd
 
 from models.indicators import STUDY_KEYS as CRITERIA
+from pipeline.document import glossary
 from pipeline.document.model import Col, Table, fmt
+from pipeline.sections import optimum_compare
 from pipeline.sections.common import CRIT, CRIT_SHORT, FACTOR_SHORT, joined, plain, with_unit
 from pipeline.sections.context import Context, NotRun
 from pipeline.sections.joint_mechanism import UPPER_WHERE, joint_pairs, reach_effects
@@ -187,11 +189,15 @@ def _rating_optimum(ctx: Context) -> list[str]:
                and (v - b[k][0]) / (b[k][1] - b[k][0]) >= 0.9]
     if not pressed:
         return []
-    words = joined(f"{k.replace('_', ' ')} at {_shown(o['values'][k], b[k][2])} of at most "
+    words = joined(f"{glossary.parameter(k)} at {_shown(o['values'][k], b[k][2])} of at most "
                    f"{_shown(b[k][1], b[k][2])}" for k in pressed)
-    return [f"The rating of today's criteria wants another seat: its optimum on the response surface puts the "
-            f"{words} ({{sec:sensitivity}}). The rating's criteria are not the study's indicators; which criterion "
-            "wants this is not yet taken apart, so choose between the two with that in mind."]
+    f = optimum_compare.facts(ctx)
+    if f is None or not f["swaps"]:
+        return [f"The rating of today's criteria wants another seat: its optimum on the response surface puts the "
+                f"{words} ({{sec:sensitivity}}). The rating's criteria are not the study's indicators; which "
+                "criterion wants this was not run (the sensitivity stage's comparison), so choose between the two "
+                "with that in mind."]
+    return optimum_compare.sentence(ctx, f, short=True)
 
 
 def _shown(v: float, unit: str) -> str:

@@ -7,7 +7,7 @@ import pandas as pd
 
 from pipeline.document import glossary
 from pipeline.document.model import Col, Paragraph, Table, fmt
-from pipeline.sections import section
+from pipeline.sections import optimum_compare, section
 from pipeline.sections.common import in_unit, output_unit, plain, with_unit
 from pipeline.sections.context import Context
 
@@ -30,7 +30,7 @@ def shown(v: float, unit: str) -> str:
          "rating limits, and the surface's optimum beside its sled run")
 def sensitivity_section(ctx: Context) -> list:
     m = ctx.json("sensitivity", "details.json")
-    rank, cv = ctx.csv("sensitivity", "rankings.csv"), ctx.csv("sensitivity", "surface.csv")
+    rank = ctx.csv("sensitivity", "rankings.csv")
     key = "mu_star" if m["method"] == "morris" else "ST"
     what = ("Morris screening (mu*: the mean magnitude of a parameter's elementary effects over its range, in the "
             "output's unit per full range; sigma: their spread, from nonlinearity and interactions)"
@@ -50,11 +50,6 @@ def sensitivity_section(ctx: Context) -> list:
         if f"{r}_p" in top.columns:
             cols[f"{r}_p"] = Col(f"{r}.", width=12)
             cols[f"{r}_v"] = Col(f"{INDEX_NAMES.get(key, key)} ± CI", width=10)
-    units = cv["output"].map(output_unit)
-    cvt = cv.assign(output=cv["output"].map(glossary.output), q2=cv["q2"].map(lambda v: f"{v:.2f}" if pd.notna(v) else "–"),
-                    unit=units.map(lambda u: in_unit(0.0, u)[1]),
-                    err95=[in_unit(v, u)[0] for v, u in zip(cv["err95"], units)],
-                    rmse=[in_unit(v, u)[0] for v, u in zip(cv["rmse"], units)])
     blocks = [
         Paragraph(f"A {what}: {m['points']} sled runs ({m['method'].capitalize()}, N = {m['n']}) over the parameters of {{tab:sens_params}}, the "
                   f"other inputs as the matrix's; {m['failed']} failed. {{tab:sens_rank}} ranks the three most "
@@ -69,13 +64,8 @@ def sensitivity_section(ctx: Context) -> list:
         Paragraph(f"A response surface ({m['surface']['kind']}) is fitted on the runs for every output; what a "
                   "prediction of it is worth is its k-fold cross-validated error ({tab:sens_cv}, {fig:sens_cv}): Q2 "
                   "(1 - prediction error / variance; 1 is exact), the RMSE and err95, the 95th percentile of the "
-                  "absolute errors of points the fit did not see; {fig:sens_cv}, in the appendix, draws every "
+                  "absolute errors of points the fit did not see; {fig:sens_cv}, both in the appendix, draws every "
                   "prediction against its run. The maps and the optimum are read on this surface."),
-        Table("sens_cv", "Cross-validated error of the response surface, per output (RMSE and err95 in the "
-              "output's unit).", cvt,
-              {"output": Col("Output", width=14), "points": Col("Points", "int"), "q2": Col("Q2", align="right"),
-               "unit": Col("Unit", width=6), "rmse": Col("RMSE", align="right"),
-               "err95": Col("err95", align="right")}, small=True),
     ]
     if m.get("maps"):
         refs = ", ".join(f"{{fig:sens_map{i}}}" for i in range(len(m["maps"])))
@@ -88,7 +78,7 @@ def sensitivity_section(ctx: Context) -> list:
         blocks.append(sens_map(ctx, m, i, mp))
     o = m.get("optimum")
     if o:
-        blocks += _optimum(ctx, o, bounds)
+        blocks += _optimum(ctx, o, bounds) + optimum_compare.blocks(ctx)
     else:
         blocks.append(Paragraph("The optimum was not computed (python -m pipeline.sensitivity optimise=true).", "note"))
     return blocks
@@ -96,7 +86,6 @@ def sensitivity_section(ctx: Context) -> list:
 
 def _optimum(ctx: Context, o: dict, bounds: dict) -> list:
     """The surface's optimum within the bounds beside its sled run (pipeline.sensitivity optimise=true)."""
-    opt = ctx.csv("sensitivity", "optimum.csv")
     unit = {k: b[2] for k, b in bounds.items() if b[2] not in ("", "-")}
     vals = ", ".join(f"{glossary.parameter(k)} {shown(v, unit.get(k, ''))}" for k, v in o["values"].items())
     held = ", ".join(f"{glossary.parameter(k)} {shown(v, unit.get(k, '-'))}" for k, v in (o.get("held") or {}).items())
@@ -108,10 +97,16 @@ def _optimum(ctx: Context, o: dict, bounds: dict) -> list:
                       f"{with_unit(o['error95'], ou)} (err95), its sled run {sim}; "
                       f"{o['outputs_within_error']} of "
                       f"{o['outputs']} outputs of the run lie within the surface's err95 of their prediction "
-                      "({tab:sens_opt})."
+                      "({tab:sens_opt}, in the appendix)."
                       + ("" if o["feasible_on_surface"] else " No point of the box meets every limit on the "
                          "surface: this is the point of least violation.")),
-            Table("sens_opt", "The optimum: the surface's prediction and its error beside the sled run.",
+            ]
+
+
+def optimum_table(ctx: Context) -> Table:
+    """The optimum's table (in the appendix): the surface's prediction and its error beside the sled run."""
+    opt = ctx.csv("sensitivity", "optimum.csv")
+    return Table("sens_opt", "The optimum: the surface's prediction and its error beside the sled run.",
                   opt.assign(output=opt["output"].map(glossary.output),
                              unit=opt["output"].map(lambda n: in_unit(0.0, output_unit(n))[1]),
                              **{c: [in_unit(v, output_unit(n))[0] for v, n in zip(opt[c], opt["output"])]
@@ -119,7 +114,23 @@ def _optimum(ctx: Context, o: dict, bounds: dict) -> list:
                   {"output": Col("Output", width=14), "unit": Col("Unit", width=6),
                    "predicted": Col("Predicted", align="right"),
                    "error95": Col("err95", align="right"), "simulated": Col("Sled run", align="right"),
-                   "within_error": Col("Within", "same")}, small=True)]
+                   "within_error": Col("Within", "same")}, small=True)
+
+
+def cv_table(ctx: Context) -> Table:
+    """The surface's cross-validated error per output (in the appendix)."""
+    cv = ctx.csv("sensitivity", "surface.csv")
+    units = cv["output"].map(output_unit)
+    cvt = cv.assign(output=cv["output"].map(glossary.output), q2=cv["q2"].map(lambda v: f"{v:.2f}" if pd.notna(v)
+                                                                              else "–"),
+                    unit=units.map(lambda u: in_unit(0.0, u)[1]),
+                    err95=[in_unit(v, u)[0] for v, u in zip(cv["err95"], units)],
+                    rmse=[in_unit(v, u)[0] for v, u in zip(cv["rmse"], units)])
+    return Table("sens_cv", "Cross-validated error of the response surface, per output (RMSE and err95 in the "
+                 "output's unit).", cvt,
+                 {"output": Col("Output", width=14), "points": Col("Points", "int"), "q2": Col("Q2", align="right"),
+                  "unit": Col("Unit", width=6), "rmse": Col("RMSE", align="right"),
+                  "err95": Col("err95", align="right")}, small=True)
 
 
 def sens_map(ctx: Context, m: dict, i: int, mp: dict):

@@ -357,7 +357,8 @@ def indicator_sum(values: pd.DataFrame, means: dict) -> np.ndarray:
 
 def breakdown(values: dict, rating: dict) -> list[dict]:
     """The rating of one run by criterion (models.ratings.rate): each criterion's value in its limit's unit, its
-    sliding-scale limits, its points and its margin to the capping limit ((capping - value) / capping, < 0: over)."""
+    sliding-scale limits, its points, whether its capping applies (capped: the rating's total is 0) and its margin
+    to the capping limit ((capping - value) / capping, < 0: over)."""
     from models.ratings import rate
 
     keys = {c["key"] for c in rating["criteria"].values()}
@@ -367,6 +368,7 @@ def breakdown(values: dict, rating: dict) -> list[dict]:
         cap = r["capping"]
         rows.append({"criterion": name, "key": r["key"], "value": r["value"], "unit": r["unit"], "hpl": r["hpl"],
                      "lpl": r["lpl"], "capping": cap, "points": r["points"], "max_points": r["max_points"],
+                     "capped": bool(r["capped"]),
                      "capping_margin": (cap - r["value"]) / abs(cap) if cap and r["value"] is not None
                      else math.nan})
     return rows

@@ -1,0 +1,187 @@
+"""The rating's optimum beside the study's indicators' optimum (pipeline.sensitivity compare): both optima side by
+side, the rating broken down by criterion at each, and the runs that move one parameter (the swaps) read for the
+criterion that wants its value; the sentence the summary's implications carry. Every number is read from the
+sensitivity stage's details.json and breakdown.csv."""
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+from models.indicators import STUDY_KEYS
+from pipeline.document import glossary
+from pipeline.document.model import Col, Paragraph, Table
+from pipeline.sections.common import joined, plain, with_unit
+from pipeline.sections.context import Context, NotRun
+from pipeline.study.score import main_effect
+
+RUN_NAMES = {"optimum": "Rating optimum", "optimum:indicators": "Indicators' optimum"}
+
+
+def shown(v: float, unit: str) -> str:
+    """A parameter's value in the report's units (N/m as N/cm, m as cm)."""
+    if unit == "N/m":
+        return f"{plain(v / 100)} N/cm"
+    if unit == "m":
+        return f"{plain(v * 100)} cm"
+    return plain(v) + ("" if unit in ("", "-") else f" {unit}")
+
+
+def _value(v: float, unit: str) -> str:
+    return with_unit(v, {"m^2/s^2": "m^2/s^2", "1": ""}.get(unit, unit)) if unit not in ("g", "ms") else \
+        f"{v:.1f} {unit}" if unit == "g" else f"{v:.0f} ms"
+
+
+def facts(ctx: Context) -> dict | None:
+    """The comparison's numbers: the runs (by name), the far-end swap of each swapped parameter (its points lost,
+    the criterion losing most, the capping limits it breaks), the parameter's mean Morris effect signs on the
+    study's indicators and its matrix factor's signs; None when the stage ran without a comparison."""
+    try:
+        m = ctx.json("sensitivity", "details.json")
+    except NotRun:
+        return None
+    c = m.get("compare")
+    if not c or not c.get("runs"):
+        return None
+    runs = {r["run"]: r for r in c["runs"]}
+    bd = ctx.csv("sensitivity", "breakdown.csv")
+    idx = ctx.csv("sensitivity", "indices.csv")
+    swaps = []
+    for s in c["swaps"]:
+        if s["objective"] != "end":
+            continue
+        p, run = s["parameter"], runs[s["run"]]
+        rows = bd[bd["run"] == s["run"]]
+        over = rows[rows["capping_margin"] < 0]
+        crit = {x["criterion"]: x for x in s["criteria"]}
+        mu = idx[(idx["parameter"] == p) & (idx["index"] == "mu") & idx["output"].isin(STUDY_KEYS)]
+        swaps.append({"parameter": p, "value": run[p], "points": run["rating_points"],
+                      "indicators": run["indicators"], "driver": s["driver"], "driver_by": s["driver_by"],
+                      "lost": runs["optimum"]["rating_points"] - run["rating_points"],
+                      "driver_row": crit.get(s["driver"]), "over": over.to_dict(orient="records"),
+                      "mu_negative": int((mu["value"] < 0).sum()), "mu_count": int(len(mu))})
+    return {"runs": runs, "bounds": m["bounds"], "swaps": swaps, "means": c["indicator_means"]}
+
+
+def _matrix_signs(ctx: Context, factor: str) -> tuple[int, int] | None:
+    """How many of the study's indicators the matrix's factor raises from its low level to its high one."""
+    try:
+        t = ctx.matrix.table
+    except (NotRun, AttributeError):
+        return None
+    return sum(int(main_effect(t, k, factor) > 0) for k in STUDY_KEYS), len(STUDY_KEYS)
+
+
+FACTOR_OF = {"upper_frame": "k_upper", "lower_frame_scale": "k_lower", "headrest_distance": "d_x",
+             "recliner_yield": "k_joint"}  # the matrix factor a sensitivity parameter varies continuously
+
+
+def sentence(ctx: Context, f: dict, short: bool = False) -> list[str]:
+    """Per swapped parameter: which objective wants what value and which criterion of the rating wants it, read
+    off the run with it at the far end of its range, the rest of the rating's optimum held; `short`: the summary's
+    form (without the indicators' sums and the parameters held)."""
+    out = []
+    r0, r1 = f["runs"]["optimum"], f["runs"].get("optimum:indicators")
+    lim = ctx_limits(ctx)
+    for s in f["swaps"]:
+        p, u = s["parameter"], f["bounds"][s["parameter"]][2]
+        name = glossary.parameter(p)
+        lo, hi = f["bounds"][p][:2]
+        side = {k: "high" if (r[p] - lo) / (hi - lo) > 0.5 else "low" for k, r in (("rating", r0), ("ind", r1 or r0))}
+        wants = (f"Both the rating and the study's indicators want the {name} {side['rating']}" if
+                 side["rating"] == side["ind"] else f"The rating wants the {name} {side['rating']}, the study's "
+                 f"indicators {side['ind']}")
+        both = (f"the rating's optimum puts it at {shown(r0[p], u)}"
+                + (f", the indicators' optimum (the least sum of each indicator over its mean over the runs) at "
+                   f"{shown(r1[p], u)}" if r1 else ""))
+        d = s["driver_row"]
+        why = (f"{glossary.rated(s['driver'], lim)} loses {-d['points']:.2f} of them "
+               f"({_value(d['value_optimum'], d['unit'])} → {_value(d['value_swap'], d['unit'])})"
+               if s["driver_by"] == "points" and d else "no scored criterion loses points")
+        caps = (", and " + joined(f"{glossary.rated(o['criterion'], lim)} exceeds its capping limit "
+                                  f"({_value(o['value'], o['unit'])} against {_value(o['capping'], o['unit'])})"
+                                  for o in s["over"])
+                + (", which sets the rating to zero" if any(o["capped"] for o in s["over"]) else "")) \
+            if s["over"] else ""
+        ind = "" if short else (f"; the indicators' sum rises from {r0['indicators']:.2f} to "
+                                f"{s['indicators']:.2f} ({{tab:sens_compare}})")
+        text = (f"{wants}: {both}. Moved to {shown(s['value'], u)}, the rest of the rating's optimum kept, the run "
+                f"loses {s['lost']:.2f} of the rating's {r0['rating_points']:.2f} points: {why}{caps}{ind}.")
+        signs = _matrix_signs(ctx, FACTOR_OF[p]) if p in FACTOR_OF else None
+        if s["mu_count"]:
+            turned = signs is not None and (s["mu_negative"] > s["mu_count"] / 2) == (signs[0] > signs[1] / 2)
+            text += (f" Over the sensitivity's ranges raising it lowers {s['mu_negative']} of the "
+                     f"{s['mu_count']} indicators on average (Morris mean effect)")
+            text += (f", while in the matrix's cells the study's high level raises {signs[0]} of {signs[1]}: the "
+                     f"lever's sign depends on the rest of the seat{'' if short else _held(f)}, so the matrix's "
+                     "conclusion on it holds for the study's seats, not for every seat" if turned else
+                     f"; in the matrix's cells the study's high level raises {signs[0]} of {signs[1]}" if signs
+                     else "")
+            text += " ({sec:sensitivity})." if short else "."
+        out.append(text)
+    return out
+
+
+def _held(f: dict) -> str:
+    """The parameters both optima put within a tenth of their range of one bound, in words ("" if none)."""
+    r0, r1 = f["runs"]["optimum"], f["runs"].get("optimum:indicators") or f["runs"]["optimum"]
+    at = []
+    for p, (lo, hi, u) in f["bounds"].items():
+        ends = [lo if (r[p] - lo) / (hi - lo) < 0.1 else hi if (hi - r[p]) / (hi - lo) < 0.1 else None
+                for r in (r0, r1)]
+        if ends[0] is not None and ends[0] == ends[1]:
+            at.append(f"the {glossary.parameter(p)} at {shown(r0[p], u)}")
+    return f" (both optima put {joined(at)})" if at else ""
+
+
+def ctx_limits(ctx: Context) -> dict:
+    from models.ratings import load_limits
+
+    m = ctx.json("sensitivity", "details.json")
+    return load_limits((m.get("limits") or {}).get("severity", "medium"))
+
+
+def blocks(ctx: Context) -> list:
+    """The section's paragraph and table of both optima, criterion by criterion."""
+    f = facts(ctx)
+    if f is None:
+        return []
+    bd = ctx.csv("sensitivity", "breakdown.csv")
+    lim = ctx_limits(ctx)
+    names = [n for n in RUN_NAMES if n in set(bd["run"])] + [s for s in dict.fromkeys(bd["run"])
+                                                              if s not in RUN_NAMES]
+    head = {}
+    for n in names:
+        if n in RUN_NAMES:
+            head[n] = RUN_NAMES[n]
+        else:
+            _, obj, p = n.split(":")
+            v = f["runs"][n][p]
+            head[n] = f"{glossary.parameter(p).capitalize()} {shown(v, f['bounds'][p][2])}"
+    rows = []
+    for c, g in bd.groupby("criterion", sort=False):
+        g = g.set_index("run")
+        r = g.iloc[0]
+        row = {"criterion": glossary.rated(c, lim) + ("" if pd.isna(r["hpl"]) else " (scored)"),
+               "capping": _value(r["capping"], r["unit"]) if np.isfinite(r["capping"]) else "–"}
+        for k, n in enumerate(names):
+            x = g.loc[n]
+            row[f"r{k}"] = _value(x["value"], x["unit"]) + ("" if pd.isna(x["points"]) else f" ({x['points']:.2f})") \
+                + (" over" if x["capping_margin"] < 0 else "")
+        rows.append(row)
+    rows.append({"criterion": "Rating points", "capping": "–",
+                 **{f"r{k}": f"{f['runs'][n]['rating_points']:.2f}" for k, n in enumerate(names)}})
+    rows.append({"criterion": "Indicators' sum", "capping": "–",
+                 **{f"r{k}": f"{f['runs'][n]['indicators']:.2f}" for k, n in enumerate(names)}})
+    cols = {"criterion": Col("Criterion", width=16), "capping": Col("Capping", width=7, align="right")}
+    cols.update({f"r{k}": Col(head[n], width=10, align="right") for k, n in enumerate(names)})
+    par = joined(f"{glossary.parameter(p)} {shown(v, f['bounds'][p][2])}" for p, v in f["runs"]["optimum"].items()
+                 if p in f["bounds"])
+    return [Paragraph("The rating's criteria are not the study's indicators, so the stage optimises both on the same "
+                      "surfaces and runs each optimum on the sled: the rating's points, and the sum of each of the "
+                      "five indicators over its mean over the runs. It then runs the rating's optimum with one "
+                      "parameter moved, to the other optimum's value and to the far end of its range, the rest "
+                      f"held ({par}). " + " ".join(sentence(ctx, f))),
+            Table("sens_compare", "The rating criterion by criterion at the rating's optimum, at the indicators' "
+                  "optimum and with one parameter of the rating's optimum moved (sled runs; points of a scored "
+                  "criterion in brackets, 'over': at or above its capping limit).", pd.DataFrame(rows), cols,
+                  small=True)]

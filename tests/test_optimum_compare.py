@@ -1,0 +1,124 @@
+"""The rating's optimum beside the study's indicators' optimum (pipeline/study/gsa_compare.py, the report's
+pipeline/sections/optimum_compare.py): the derived objective is what the optimiser minimises, the breakdown rates
+a run as models.ratings does, the swap's driver is the criterion losing points (else the capping margin
+shrinking most), and the report's sentence follows the stage's numbers (change one, the sentence changes)."""
+import copy
+
+import numpy as np
+import pandas as pd
+import pytest
+
+from models.ratings import load_limits
+from pipeline.study import gsa, gsa_compare
+
+RATING = load_limits("medium")
+RUN = dict(nic=5.4, oc_fx_max=61.6, oc_fz_max=44.1, nkm=0.157, rebound_velocity=2.68, t1_ax_max=99.9,
+           headrest_contact_start=0.0413, oc_fx_min=-85.9, c7t1_fx_max=139.5, c7t1_fx_min=-94.8, c7t1_my_min=-7.58,
+           c7t1_my_max=8.86)
+
+
+def test_the_optimiser_minimises_the_derived_objective_not_an_output():
+    """Two outputs on the unit square, a = x and b = (1 - x) * 3: the least a alone is at x = 0, the least sum of
+    each over its mean (means 0.5 and 1.5: a / 0.5 + b / 1.5 = 2 x + 2 (1 - x) = 2, flat) is anywhere; with b's
+    mean halved the sum is 2 x + 4 (1 - x), least at x = 1. The optimiser follows the derived objective."""
+    x = np.linspace(0, 1, 11)
+    u = np.column_stack([x, np.full_like(x, 0.5)])
+    y = pd.DataFrame({"a": x, "b": 3 * (1 - x)})
+    s = gsa.Surface("poly", degree=1, folds=3).fit(u, y)
+    alone = gsa.optimum(s, 2, "a", [], [], fixed={1: 0.5})
+    assert alone["unit"][0] == pytest.approx(0.0, abs=1e-6)
+    means = {"a": 0.5, "b": 0.75}
+    best = gsa.optimum(s, 2, "indicators", [], [], fixed={1: 0.5}, derived=gsa_compare.derived(means))
+    assert best["unit"][0] == pytest.approx(1.0, abs=1e-6)
+    assert best["objective"] == pytest.approx(2.0, abs=1e-6)  # 2 * 1 + 4 * 0
+
+
+def test_the_indicator_means_refuse_a_mean_that_cannot_scale_a_term():
+    y = pd.DataFrame({"head_angle": [0.0, 0.0], "my_inf": [10.0, 30.0]})
+    assert gsa_compare.indicator_means(["my_inf"], y) == {"my_inf": 20.0}
+    with pytest.raises(ValueError, match="head_angle has mean 0"):
+        gsa_compare.indicator_means(["head_angle", "my_inf"], y)
+
+
+def test_the_breakdown_rates_a_run_criterion_by_criterion_as_the_rating_does():
+    from models.ratings import rate
+
+    rows = {r["criterion"]: r for r in gsa.breakdown(RUN, RATING)}
+    ref = rate(RUN, RATING)["criteria"]
+    assert set(rows) == set(ref)
+    for n, r in rows.items():
+        assert r["points"] == ref[n]["points"] and r["capped"] == ref[n]["capped"]
+    fx = rows["upper_neck_fx"]  # 61.6 N on the 30 / 190 N scale: 1 - 31.6 / 160 points
+    assert fx["points"] == pytest.approx(1 - 31.6 / 160)
+    assert rows["lower_neck_my_flexion"]["capping_margin"] == pytest.approx((30 - 8.86) / 30)
+    over = gsa.breakdown({**RUN, "c7t1_my_max": 37.8}, RATING)
+    flex = next(r for r in over if r["criterion"] == "lower_neck_my_flexion")
+    assert flex["capping_margin"] < 0 and flex["capped"]
+
+
+def _cmp(swap_run: dict) -> dict:
+    """A comparison of the optimum and one far-end swap (gsa_compare.compare's form)."""
+    pts = pd.DataFrame([{"run": "optimum", "objective": "rating", "upper_frame": 47000.0, "rating_points": 2.8,
+                         "indicators": 1.3},
+                        {"run": "swap:end:upper_frame", "objective": "rating", "upper_frame": 5000.0,
+                         "rating_points": 2.6, "indicators": 2.7}])
+    bd = pd.DataFrame([{"run": "optimum", **r} for r in gsa.breakdown(RUN, RATING)]
+                      + [{"run": "swap:end:upper_frame", **r} for r in gsa.breakdown(swap_run, RATING)])
+    return {"points": pts, "breakdown": bd}
+
+
+def test_the_swap_s_driver_is_the_criterion_losing_points_else_the_margin_shrinking_most():
+    s = gsa_compare.summary(_cmp({**RUN, "oc_fx_max": 82.5}), {"my_inf": 20.0})["swaps"][0]
+    assert (s["driver"], s["driver_by"], s["parameter"]) == ("upper_neck_fx", "points", "upper_frame")
+    s = gsa_compare.summary(_cmp({**RUN, "c7t1_my_max": 20.0}), {"my_inf": 20.0})["swaps"][0]
+    assert (s["driver"], s["driver_by"]) == ("lower_neck_my_flexion", "capping_margin")
+
+
+class _Ctx:
+    """The parts of a report Context the comparison reads: the sensitivity stage's files and the matrix."""
+
+    def __init__(self, details, breakdown, indices, table):
+        self.files = {"details.json": details, "breakdown.csv": breakdown, "indices.csv": indices}
+        self.matrix = type("M", (), {"table": table})()
+
+    def json(self, key, name):
+        return copy.deepcopy(self.files[name])
+
+    def csv(self, key, name):
+        return self.files[name].copy()
+
+
+def _ctx(swap_run: dict, mu: float):
+    cmp = _cmp(swap_run)
+    details = {"bounds": {"upper_frame": [5000.0, 50000.0, "N/m"]}, "limits": {"severity": "medium"},
+               "compare": gsa_compare.summary(cmp, {"my_inf": 20.0})}
+    details["compare"]["runs"][0]["upper_frame"] = 47000.0
+    idx = pd.DataFrame([{"output": k, "parameter": "upper_frame", "index": "mu", "value": mu, "conf": np.nan}
+                        for k in ("head_angle", "my_inf", "fx_inf", "my_sup", "fx_sup")])
+    cells = pd.DataFrame([{"k_joint": j, "d_x": d, "k_lower": lo, "k_upper": up,
+                           **{k: 10.0 + (5.0 if up == "stiff" else 0.0) for k in
+                              ("head_angle", "my_inf", "fx_inf", "my_sup", "fx_sup")}}
+                          for j in ("soft", "stiff") for d in ("near", "far") for lo in ("soft", "stiff")
+                          for up in ("soft", "stiff")])
+    return _Ctx(details, cmp["breakdown"], idx, cells)
+
+
+def test_the_report_says_which_criterion_wants_the_stiff_upper_frame_with_the_run_s_numbers():
+    from pipeline.sections import optimum_compare
+
+    def said(swap_run, mu=-3.0):
+        ctx = _ctx(swap_run, mu)
+        return " ".join(optimum_compare.sentence(ctx, optimum_compare.facts(ctx), short=True))
+
+    a = said({**RUN, "oc_fx_max": 82.5})
+    assert "the rating's optimum puts it at 470 N/cm" in a
+    assert "Moved to 50 N/cm" in a and "loses 0.20 of the rating's 2.80 points" in a
+    assert "upper neck Fx+ loses 0.13 of them (62 N → 82 N)" in a
+    assert "capping" not in a
+    assert "lowers 5 of the 5 indicators" in a and "raises 5 of 5" in a and "depends on the rest of the seat" in a
+    b = said({**RUN, "oc_fx_max": 82.5, "c7t1_my_max": 37.8})  # a capping limit broken in the swap: said
+    assert "lower neck My flexion exceeds its capping limit (37.8 N m against 30.0 N m), which sets the rating to " \
+        "zero" in b
+    c = said({**RUN, "oc_fx_max": 82.5}, mu=+3.0)  # the sensitivity's mean effect as the matrix's: no contrast
+    assert "raises 5 of 5" in c and "depends on the rest of the seat" not in c
+    assert len({a, b, c}) == 3
