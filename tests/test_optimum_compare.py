@@ -112,13 +112,15 @@ def test_the_report_says_which_criterion_wants_the_stiff_upper_frame_with_the_ru
 
     a = said({**RUN, "oc_fx_max": 82.5})
     assert "the rating's optimum puts it at 470 N/cm" in a
-    assert "Moved to 50 N/cm" in a and "loses 0.20 of the rating's 2.80 points" in a
+    assert "At 50 N/cm" in a and "loses 0.20 of its 2.80 points" in a
     assert "upper neck Fx+ loses 0.13 of them (62 N → 82 N)" in a
     assert "capping" not in a
     assert "lowers 5 of the 5 indicators" in a and "raises 5 of 5" in a and "depends on the rest of the seat" in a
+    long = " ".join(optimum_compare.sentence(_ctx({**RUN, "oc_fx_max": 82.5}, -3.0),
+                                             optimum_compare.facts(_ctx({**RUN, "oc_fx_max": 82.5}, -3.0))))
+    assert "Moved to 50 N/cm" in long and "the indicators' sum rises from 1.30 to 2.70" in long
     b = said({**RUN, "oc_fx_max": 82.5, "c7t1_my_max": 37.8})  # a capping limit broken in the swap: said
-    assert "lower neck My flexion exceeds its capping limit (37.8 N m against 30.0 N m), which sets the rating to " \
-        "zero" in b
+    assert "lower neck My flexion exceeds its capping (37.8 N m against 30.0 N m), which zeroes the rating" in b
     c = said({**RUN, "oc_fx_max": 82.5}, mu=+3.0)  # the sensitivity's mean effect as the matrix's: no contrast
     assert "raises 5 of 5" in c and "depends on the rest of the seat" not in c
     assert len({a, b, c}) == 3

@@ -91,29 +91,36 @@ def sentence(ctx: Context, f: dict, short: bool = False) -> list[str]:
                  side["rating"] == side["ind"] else f"The rating wants the {name} {side['rating']}, the study's "
                  f"indicators {side['ind']}")
         both = (f"the rating's optimum puts it at {shown(r0[p], u)}"
-                + (f", the indicators' optimum (the least sum of each indicator over its mean over the runs) at "
+                + (f", the indicators' optimum{'' if short else ' (the least sum of each indicator over its mean over the runs)'} at "
                    f"{shown(r1[p], u)}" if r1 else ""))
         d = s["driver_row"]
         why = (f"{glossary.rated(s['driver'], lim)} loses {-d['points']:.2f} of them "
                f"({_value(d['value_optimum'], d['unit'])} → {_value(d['value_swap'], d['unit'])})"
                if s["driver_by"] == "points" and d else "no scored criterion loses points")
-        caps = (", and " + joined(f"{glossary.rated(o['criterion'], lim)} exceeds its capping limit "
+        caps = (", and " + joined(f"{glossary.rated(o['criterion'], lim)} exceeds its capping{'' if short else ' limit'} "
                                   f"({_value(o['value'], o['unit'])} against {_value(o['capping'], o['unit'])})"
                                   for o in s["over"])
-                + (", which sets the rating to zero" if any(o["capped"] for o in s["over"]) else "")) \
+                + ((", which zeroes the rating" if short else ", which sets the rating to zero")
+                   if any(o["capped"] for o in s["over"]) else "")) \
             if s["over"] else ""
         ind = "" if short else (f"; the indicators' sum rises from {r0['indicators']:.2f} to "
                                 f"{s['indicators']:.2f} ({{tab:sens_compare}})")
         text = (f"{wants}: {both}. Moved to {shown(s['value'], u)}, the rest of the rating's optimum kept, the run "
-                f"loses {s['lost']:.2f} of the rating's {r0['rating_points']:.2f} points: {why}{caps}{ind}.")
+                f"loses {s['lost']:.2f} of the rating's {r0['rating_points']:.2f} points: {why}{caps}{ind}."
+                if not short else
+                f"{wants} in the sensitivity's seat: {both}. At {shown(s['value'], u)}, the rest kept, the rating "
+                f"loses {s['lost']:.2f} of its {r0['rating_points']:.2f} points: {why}{caps}.")
         signs = _matrix_signs(ctx, FACTOR_OF[p]) if p in FACTOR_OF else None
         if s["mu_count"]:
             turned = signs is not None and (s["mu_negative"] > s["mu_count"] / 2) == (signs[0] > signs[1] / 2)
-            text += (f" Over the sensitivity's ranges raising it lowers {s['mu_negative']} of the "
+            text += (f" There raising it lowers {s['mu_negative']} of the {s['mu_count']} indicators on average"
+                     if short else f" Over the sensitivity's ranges raising it lowers {s['mu_negative']} of the "
                      f"{s['mu_count']} indicators on average (Morris mean effect)")
-            text += (f", while in the matrix's cells the study's high level raises {signs[0]} of {signs[1]}: the "
-                     f"lever's sign depends on the rest of the seat{'' if short else _held(f)}, so the matrix's "
-                     "conclusion on it holds for the study's seats, not for every seat" if turned else
+            text += ((f", while the matrix's high level raises {signs[0]} of {signs[1]}: the lever's sign depends "
+                      "on the rest of the seat" if short else
+                      f", while in the matrix's cells the study's high level raises {signs[0]} of {signs[1]}: the "
+                      f"lever's sign depends on the rest of the seat{_held(f)}, so the matrix's conclusion on it "
+                      "holds for the study's seats, not for every seat") if turned else
                      f"; in the matrix's cells the study's high level raises {signs[0]} of {signs[1]}" if signs
                      else "")
             text += " ({sec:sensitivity})." if short else "."
