@@ -82,6 +82,9 @@ def _boxes(svg):
         anchor = re.search(r"text-anchor:\s*(\w+)", t.get("style") or "")
         share = {"start": 0.0, "middle": 0.5, "end": 1.0}[anchor.group(1) if anchor else "start"]
         x, y = float(t.get("x", 0)), float(t.get("y", 0))
+        moved = re.search(r"translate\((-?[\d.]+)[ ,]+(-?[\d.]+)\)", t.get("transform") or "")
+        if moved and t.get("x") is None:  # a line of a multi-line text: placed by its transform
+            x, y = float(moved.group(1)), float(moved.group(2))
         rot = re.search(r"rotate\((-?[\d.]+)", t.get("transform") or "")
         length = 0.55 * size * len(text)
         if rot and abs(float(rot.group(1))) == 90:  # a y label: along the page's height, centred on y
@@ -322,3 +325,55 @@ def test_a_text_cut_at_the_edge_or_on_another_is_caught(tmp_path):
         svg, _ = sf.save(fig, tmp_path / "bad")
         with pytest.raises(AssertionError, match="cut at the page's edge|overlap"):
             _inside(svg)
+
+
+def test_the_sensitivity_indices_are_one_printable_panel_signed_by_the_mean_effect(tmp_path):
+    """The sensitivity's indices drawn for print: one panel, the reader's names, each cell mu* over the output's
+    largest with the sign of mu (a parameter that lowers the output on average shows a minus)."""
+    from pipeline.document import glossary
+
+    params = ["recliner_yield", "upper_frame", "delta_v"]
+    outs = ["head_angle", "my_inf", "nic"]
+    rows = []
+    for o in outs:
+        for k, p in enumerate(params):
+            rows += [(o, p, "mu_star", float(k + 1), 0.1), (o, p, "mu", -1.0 if p == "upper_frame" else 1.0,
+                                                           np.nan), (o, p, "sigma", 0.5, np.nan)]
+    idx = pd.DataFrame(rows, columns=["output", "parameter", "index", "value", "conf"])
+    names = {**{o: glossary.output(o) for o in outs}, **{p: glossary.parameter(p) for p in params}}
+    fig = sf.sensitivity_indices(idx, "morris", params, outs, names)
+    assert len(fig.axes) == 1
+    svg, pdf = sf.save(fig, tmp_path / "indices")
+    words = _check_printable(svg, pdf, ["upper frame stiffness", "pulse delta-v", "NIC", "head angle"])
+    assert "−0.67" in words and "+1.00" in words and "+0.33" in words  # upper frame: 2/3 of the largest, lowering
+
+
+def test_the_sensitivity_design_map_is_printed_with_the_criteria_closest_to_their_limits(tmp_path):
+    """The sensitivity stage's design map for print (pipeline/study/gsa_figures.py print_map): four panels at most,
+    the reader's names, text as text at 7 pt or more; its criteria the three that come closest to their limits."""
+    from models.ratings import load_limits
+    from pipeline.study import gsa
+    from pipeline.study.gsa_figures import design_map
+    from pipeline.study.space import Space
+
+    space = Space({"headrest_distance": {"bounds": [0.005, 0.12], "unit": "m"},
+                   "upper_frame": {"bounds": [5000.0, 50000.0], "unit": "N/m"}})
+    x = np.array([[a, b] for a in np.linspace(0.005, 0.12, 5) for b in np.linspace(5000, 50000, 5)])
+    u = space.unit(x)
+    base = {"nic": 5.0, "oc_fx_max": 60.0, "oc_fz_max": 40.0, "nkm": 0.2, "rebound_velocity": 2.0, "t1_ax_max": 90.0,
+            "headrest_contact_start": 0.05, "oc_fx_min": -80.0, "c7t1_fx_max": 100.0, "c7t1_fx_min": -90.0,
+            "c7t1_my_min": -5.0, "c7t1_my_max": 5.0}
+    y = pd.DataFrame({k: np.full(len(x), v) + 0.01 * v * u[:, 0] for k, v in base.items()})
+    y["c7t1_my_max"] = 10.0 + 30.0 * (1 - u[:, 1])   # over its 30 N m capping where the frame is soft
+    y["nkm"] = 0.3 + 0.5 * u[:, 0]                    # over 0.69 far from the headrest
+    y["oc_fx_max"] = 100.0 + 150.0 * u[:, 0]          # near its 290 N
+    lims, groups = gsa.limits(load_limits("medium"))
+    surface = gsa.Surface("poly", degree=2, folds=3).fit(u, y)
+    samples = pd.DataFrame(x, columns=space.names).assign(meets_limits=gsa.feasible(gsa.margins(y, lims), groups))
+    res = {"limits": lims, "groups": groups, "surface": surface, "fitted": list(y.columns), "x": x,
+           "samples": samples}
+    design_map(res, space, "headrest_distance", "upper_frame", np.full(2, 0.5), 20, tmp_path / "map.png")
+    words = _check_printable(tmp_path / "map.svg", tmp_path / "map.pdf",
+                             ["head-to-headrest distance (cm)", "upper frame stiffness (N/cm)", "All limits met"])
+    assert "lower neck My flexion" in words and "Nkm" in words and "upper neck Fx+" in words
+    assert "NIC" not in words  # far from its limit: not drawn

@@ -7,7 +7,9 @@ as vector graphics with the text kept as text (`save`: SVG for the HTML, PDF for
   extension, one panel a cell (the matrix's poses.json, pipeline/runs/poses.py);
 - `pulse`: the sled pulse, its acceleration (g) and its velocity change (km/h) against time (ms);
 - `histories`: head angle, My-sup and My-inf against time for a few cells (the matrix's neck_histories.csv);
-- `interaction`: the mean of each criterion at the four level pairs of two factors (the matrix's table1.csv).
+- `interaction`: the mean of each criterion at the four level pairs of two factors (the matrix's table1.csv);
+- `sensitivity_indices`: a sensitivity study's ranking index of every parameter for every output, relative to the
+  output's largest, signed by the mean effect (the sensitivity stage's indices.csv).
 
 Units: the data are SI (models/units.py, models/channels.py, the outputs' UNITS); the figures show the report's
 units (g, km/h, ms, deg, N m, cm: `shown_unit`). Labels: the reader's names (`names`, key -> label) of the
@@ -332,6 +334,51 @@ def interaction(table: pd.DataFrame, criteria=("head_angle", "my_sup", "my_inf")
             handles += [plt.Line2D([], [], color="k", ls="-", lw=1.0), plt.Line2D([], [], color="k", ls="--", lw=1.0)]
             labels += ["this model", "study (Table 1)"]
         fig.legend(handles, labels, loc="lower center", ncol=len(labels), frameon=False, borderaxespad=0.1)
+    return fig
+
+
+# ------------------------------------------------------------------------------------------------- sensitivity
+def sensitivity_indices(idx: pd.DataFrame, method: str, parameters, outputs, names: Mapping | None = None):
+    """One panel of a sensitivity study's indices (the sensitivity stage's indices.csv): a row an output, a column
+    a parameter, the cell's shade and number the parameter's ranking index (Morris mu*, Sobol ST) over the output's
+    largest (1: the most influential parameter of that output); with Morris, the number's sign is that of the
+    mean effect mu (raising the parameter raises (+) or lowers (-) the output on average). `names`: key ->
+    label of the parameters and outputs."""
+    import textwrap
+
+    names = names_with_registry(names)
+    key = "mu_star" if method == "morris" else "ST"
+    outs = [o for o in outputs if o in set(idx["output"])]
+    g = idx.set_index(["output", "parameter", "index"])["value"]
+    rel = np.full((len(outs), len(parameters)), np.nan)
+    sign = np.ones_like(rel)
+    for i, o in enumerate(outs):
+        v = np.array([g.get((o, p, key), np.nan) for p in parameters], float)
+        top = np.nanmax(np.abs(v)) if np.isfinite(v).any() else np.nan
+        rel[i] = np.abs(v) / top if top and np.isfinite(top) else np.nan
+        if method == "morris":
+            sign[i] = [np.sign(g.get((o, p, "mu"), 1.0)) or 1.0 for p in parameters]
+    h = 0.6 + 0.19 * len(outs)
+    fig, axes = _figure(h, 1, 1)
+    ax = axes[0, 0]
+    with plt.rc_context(STYLE):
+        ax.pcolormesh(np.arange(rel.shape[1] + 1) - 0.5, np.arange(rel.shape[0] + 1) - 0.5,
+                      np.ma.masked_invalid(rel), cmap="Blues", vmin=0.0, vmax=1.0, edgecolors="white", linewidth=0.8)
+        ax.invert_yaxis()  # vector cells (an image would embed a raster)
+        for i in range(rel.shape[0]):
+            for j in range(rel.shape[1]):
+                if np.isfinite(rel[i, j]):
+                    t = f"{sign[i, j] * rel[i, j]:+.2f}".replace("-", "−") if method == "morris" else \
+                        f"{rel[i, j]:.2f}"
+                    ax.text(j, i, t, ha="center", va="center", fontsize=7,
+                            color="white" if rel[i, j] > 0.6 else "black")
+        ax.set_xticks(range(len(parameters)), ["\n".join(textwrap.wrap(names.get(p, p), 14)) for p in parameters])
+        ax.xaxis.tick_top()
+        ax.set_yticks(range(len(outs)), [names.get(o, o) for o in outs])
+        ax.tick_params(length=0)
+        for sp in ax.spines.values():
+            sp.set_visible(False)
+        fig.subplots_adjust(left=0.2, right=0.995, top=1 - 0.5 / h, bottom=0.03 / h)
     return fig
 
 

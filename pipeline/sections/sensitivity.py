@@ -6,10 +6,11 @@ from pathlib import Path
 import pandas as pd
 
 from pipeline.document import glossary
-from pipeline.document.model import Col, Paragraph, Table, fmt
+from pipeline.document import study_figures as sf
+from pipeline.document.model import Col, Figure, Paragraph, Table, fmt
 from pipeline.sections import optimum_compare, section
 from pipeline.sections.common import in_unit, output_unit, plain, with_unit
-from pipeline.sections.context import Context
+from pipeline.sections.context import Context, NotRun
 
 
 INDEX_NAMES = {"mu_star": "μ*", "sigma": "σ"}  # the indices' symbols (Morris's; Sobol's S1, ST stay as they are)
@@ -59,8 +60,7 @@ def sensitivity_section(ctx: Context) -> list:
               {"parameter": Col("Parameter", width=14), "range": Col("Range", width=20)}, small=True),
         Table("sens_rank", f"The most influential parameters of every output ({INDEX_NAMES.get(key, key)}, with the 95 % confidence "
               "interval's half-width).", top, cols, small=True),
-        ctx.figure("sens_indices", "Indices of every parameter for every output, with their confidence intervals.",
-                   "sensitivity", "indices"),
+        _indices_figure(ctx, m),
         Paragraph(f"A response surface ({m['surface']['kind']}) is fitted on the runs for every output; what a "
                   "prediction of it is worth is its k-fold cross-validated error ({tab:sens_cv}, {fig:sens_cv}): Q2 "
                   "(1 - prediction error / variance; 1 is exact), the RMSE and err95, the 95th percentile of the "
@@ -82,6 +82,21 @@ def sensitivity_section(ctx: Context) -> list:
     else:
         blocks.append(Paragraph("The optimum was not computed (python -m pipeline.sensitivity optimise=true).", "note"))
     return blocks
+
+
+def _indices_figure(ctx: Context, m: dict) -> Figure:
+    """The indices drawn for print from the stage's indices.csv (one panel, text as text, the reader's names)."""
+    idx = ctx.csv("sensitivity", "indices.csv")
+    outs = list(dict.fromkeys(idx["output"]))
+    names = {**{o: glossary.output(o) for o in outs}, **{p: glossary.parameter(p) for p in m["parameters"]}}
+    svg, _ = sf.save(sf.sensitivity_indices(idx, m["method"], m["parameters"], outs, names), ctx.figdir /
+                     "sens_indices")
+    what = ("Morris μ* of every parameter for every output over the output's largest (1: its most influential "
+            "parameter), signed by the mean effect μ (−: raising the parameter lowers the output on average); the "
+            "values with their confidence intervals are in the table above" if m["method"] == "morris" else
+            "Sobol total index ST of every parameter for every output over the output's largest (1: its most "
+            "influential parameter)")
+    return Figure("sens_indices", what + ".", svg)
 
 
 def _optimum(ctx: Context, o: dict, bounds: dict) -> list:
@@ -134,9 +149,18 @@ def cv_table(ctx: Context) -> Table:
 
 
 def sens_map(ctx: Context, m: dict, i: int, mp: dict):
+    """A design map: the stage's print drawing (SVG, vector in the PDF too: three criteria and the region) when it
+    made one, else its overview of every criterion."""
     a, b = mp["pair"]
     a, b = glossary.parameter(a), glossary.parameter(b)
-    return ctx.figure(f"sens_map{i}", f"Design map over {a} and {b} ({m.get('maps_held_at', '')} for the others): "
-                      f"every limited criterion with its limit (red) and the region meeting all of them "
-                      f"({mp['feasible_fraction']:.0%} of the map); the runs drawn as points.", "sensitivity",
-                      f"maps/{Path(mp['file']).stem}")
+    stem = f"maps/{Path(mp['file']).stem}"
+    try:
+        svg = ctx.path("sensitivity", f"{stem}.svg")
+    except NotRun:
+        return ctx.figure(f"sens_map{i}", f"Design map over {a} and {b} ({m.get('maps_held_at', '')} for the "
+                          f"others): every limited criterion with its limit (red) and the region meeting all of them "
+                          f"({mp['feasible_fraction']:.0%} of the map); the runs drawn as points.", "sensitivity", stem)
+    return Figure(f"sens_map{i}", f"Design map over {a} and {b} ({m.get('maps_held_at', '')} for the others): the "
+                  "three criteria that come closest to their capping limits on the map, each limit in red where the "
+                  f"map reaches it, and the region meeting every limit ({mp['feasible_fraction']:.0%} of the map, "
+                  "green) with the runs (green where they meet them) and the optimum (star).", svg)

@@ -4,6 +4,7 @@ with every limited criterion's contours and the region meeting all the rating li
 from __future__ import annotations
 
 import math
+import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -170,4 +171,59 @@ def design_map(res, space: Space, a: str, b: str, at_unit: np.ndarray, grid: int
     fig.tight_layout()
     fig.savefig(path, dpi=80)
     plt.close(fig)
+    if lims:
+        print_map(res, space, (ia, ib), (va, vb), pred, ok, optimum_unit, path.with_suffix(""))
     return {"pair": [a, b], "feasible_fraction": float(ok.mean()), "file": path.name}
+
+
+PRINT_LIMITS = 3  # the print map's criteria: the three closest to their limits over the map, and the region
+
+
+def _shown(v, unit: str):
+    """A parameter's values and unit as the report shows them (N/m as N/cm, m as cm)."""
+    return {"N/m": (v / 100.0, "N/cm"), "m": (v * 100.0, "cm")}.get(unit, (v, "" if unit in ("", "-") else unit))
+
+
+def print_map(res, space: Space, ij, grids, pred: pd.DataFrame, ok: np.ndarray, optimum_unit, stem: Path) -> None:
+    """The design map drawn for print (SVG and PDF, text as text, at most four panels at the A4 body width): the
+    PRINT_LIMITS criteria that come closest to their limits over the map (their least margin), each with its limit
+    in red, and the region meeting every limit with the runs and the optimum."""
+    from pipeline.document import glossary
+    from pipeline.document import study_figures as sf
+
+    plt = pyplot()
+    (ia, ib), (va, vb) = ij, grids
+    lims = res["limits"]
+    m = gsa.margins(pred, lims)
+    close = sorted(lims, key=lambda lm: float(m[lm.name].min()))[:PRINT_LIMITS]
+    xa, ua = _shown(va, space.units[ia])
+    xb, ub = _shown(vb, space.units[ib])
+    pts = res["x"]
+    pa, _ = _shown(pts[:, ia], space.units[ia])
+    pb, _ = _shown(pts[:, ib], space.units[ib])
+    with plt.rc_context(sf.STYLE):
+        fig, axes = plt.subplots(1, len(close) + 1, figsize=(sf.WIDTH_IN, 2.35), squeeze=False)
+        fig.subplots_adjust(left=0.085, right=0.99, bottom=0.2, top=0.83, wspace=0.62)
+        for ax, lm in zip(axes.flat, close):
+            z = lm.sign * lm.factor * pred[lm.key].to_numpy().reshape(va.shape)
+            cf = ax.contourf(xa, xb, z, levels=8, cmap="viridis", alpha=0.85)
+            if z.min() < lm.limit < z.max():
+                ax.contour(xa, xb, z, levels=[lm.limit], colors="r", linewidths=1.2)
+            cb = fig.colorbar(cf, ax=ax, pad=0.02)
+            cb.ax.tick_params(labelsize=7)
+            unit = "" if lm.unit in ("", "1", "-") else f" ({lm.unit})"
+            ax.set_title("\n".join(textwrap.wrap(f"{glossary.criterion(lm.key)}{unit}", 20)), pad=3)
+        ax = axes.flat[len(close)]
+        ax.contourf(xa, xb, ok.astype(float), levels=[-0.5, 0.5, 1.5], colors=["#f2d0d0", "#bfe3bf"])
+        meets = res["samples"]["meets_limits"] if "meets_limits" in res["samples"] else pd.Series(True,
+                                                                                                 index=range(len(pts)))
+        ax.scatter(pa, pb, s=7, c=np.where(meets, "tab:green", "tab:red"), edgecolors="k", linewidths=0.3)
+        if optimum_unit is not None:
+            ov = space.values(optimum_unit)
+            ax.plot(*(_shown(ov[i], space.units[i])[0] for i in (ia, ib)), "k*", ms=9)
+        ax.set_title(f"All limits met:\n{ok.mean():.0%} of the map", pad=3)
+        fig.supxlabel(f"{glossary.parameter(space.names[ia])} ({ua})" if ua else glossary.parameter(space.names[ia]),
+                      y=0.01, fontsize=8)  # one label under all four panels (they share the axis)
+        axes.flat[0].set_ylabel(f"{glossary.parameter(space.names[ib])} ({ub})" if ub else
+                                glossary.parameter(space.names[ib]))
+    sf.save(fig, stem)
