@@ -124,3 +124,47 @@ def test_the_report_says_which_criterion_wants_the_stiff_upper_frame_with_the_ru
     c = said({**RUN, "oc_fx_max": 82.5}, mu=+3.0)  # the sensitivity's mean effect as the matrix's: no contrast
     assert "raises 5 of 5" in c and "depends on the rest of the seat" not in c
     assert len({a, b, c}) == 3
+
+
+def test_the_summary_s_optimum_sentence_follows_the_stage_s_optimum():
+    """advice's implication on the rating's optimum: said when the optimum presses on a bound, with the comparison's
+    numbers; another swap run, another sentence; no comparison run, the sentence says so."""
+    from pipeline.sections import advice
+
+    ctx = _ctx({**RUN, "oc_fx_max": 82.5}, -3.0)
+    ctx.files["details.json"].update(optimum={"values": {"upper_frame": 47000.0}, "held": {}})
+    a = advice._rating_optimum(ctx)
+    assert len(a) == 1 and "upper neck Fx+ loses 0.13 of them (62 N → 82 N)" in a[0]
+    ctx2 = _ctx({**RUN, "oc_fx_max": 100.0}, -3.0)
+    ctx2.files["details.json"].update(optimum={"values": {"upper_frame": 47000.0}, "held": {}})
+    b = advice._rating_optimum(ctx2)
+    assert "upper neck Fx+ loses 0.24 of them (62 N → 100 N)" in b[0]
+    ctx.files["details.json"].pop("compare")
+    c = advice._rating_optimum(ctx)
+    assert "which criterion wants this was not run" in c[0] and "upper frame stiffness at 470 N/cm of at most " \
+        "500 N/cm" in c[0]
+    ctx.files["details.json"]["optimum"]["values"]["upper_frame"] = 20000.0  # inside its range: nothing to say
+    assert advice._rating_optimum(ctx) == []
+
+
+def test_the_limits_follow_the_pulse_and_the_recliner_s_state():
+    """advice's limits: the pulse's numbers from the config, the open recliner mechanism only when the analysis
+    finds conclusion 3 unresolved."""
+    from omegaconf import OmegaConf
+
+    from pipeline.sections import advice
+    from pipeline.sections.context import NotRun
+
+    class C:
+        neck, assumptions = "rid3", []
+
+        def __init__(self, dv, ms):
+            self.cfg = OmegaConf.create({"pulse": {"delta_v_kmh": dv, "kind": "half_sine", "duration": ms / 1e3}})
+
+        def csv(self, *a):
+            raise NotRun("no neck table")
+
+    a = " ".join(advice.limits(C(15.0, 100.0), ["reproduced"] * 4))
+    b = " ".join(advice.limits(C(24.0, 80.0), ["reproduced", "reproduced", "unresolved", "reproduced"]))
+    assert "One pulse: 15 km/h, a half-sine of 100 ms" in a and "One pulse: 24 km/h, a half-sine of 80 ms" in b
+    assert "The recliner's mechanism is open" in b and "The recliner's mechanism is open" not in a

@@ -11,7 +11,7 @@ import pandas as pd
 from models.indicators import STUDY_KEYS as CRITERIA
 from pipeline.document import glossary
 from pipeline.document.model import Col, Table, fmt
-from pipeline.sections import optimum_compare
+from pipeline.sections import motion, optimum_compare
 from pipeline.sections.common import CRIT, CRIT_SHORT, FACTOR_SHORT, joined, plain, with_unit
 from pipeline.sections.context import Context, NotRun
 from pipeline.sections.joint_mechanism import UPPER_WHERE, joint_pairs, reach_effects
@@ -132,6 +132,9 @@ def implications(ctx: Context, rows: list[dict], states: list[str]) -> list[str]
     """Plain sentences a seat engineer can act on, one per lever (largest first), each tied to its evidence."""
     out = []
     by_factor = {c["factor"]: (c, s) for c, s in zip(CONCLUSIONS[:3], states[:3])}
+    figs = motion.drawn(ctx)
+    seen = ", {fig:side_view}, {fig:histories}" if {"side_view", "histories"} <= figs else ""
+    both = {f: ", {fig:dx_kupper}" for f in ("d_x", "k_upper") if "dx_kupper" in figs}  # the two levers together
     for r in rows:
         f = r["factor"]
         name, low, high = LEVERS[f]
@@ -149,14 +152,15 @@ def implications(ctx: Context, rows: list[dict], states: list[str]) -> list[str]
             out.append(f"Do not choose the {name} from this model yet: with the headrest in reach the stiff joint "
                        f"changes {_effects_words(r)}, against the study; with the headrest out of the head's reach "
                        f"it has the study's signs. {_mechanism(ctx)} The mechanism is found, its size in a real seat "
-                       "is not ({sec:joint_mechanism}).")
+                       f"is not ({{sec:joint_mechanism}}{seen}).")
         elif r["as_study"][0] == r["as_study"][1] and (robust or r["robust"] is None):
             out.append(f"Prefer {better} to {worse}: {lo} → {hi} changes {_effects_words(r)}, with the study's signs"
-                       + (f" and this model's {held}" if robust else f"; {held}") + " ({tab:levers}, {fig:headline}).")
+                       + (f" and this model's {held}" if robust else f"; {held}")
+                       + f" ({{tab:levers}}, {{fig:headline}}{both.get(f, '')}).")
         else:
             out.append(f"The {name} is a weak or uncertain lever here: {lo} → {hi} changes "
                        f"{_effects_words(r)}; {r['as_study'][0]} of {r['as_study'][1]} signs are the study's and "
-                       f"{held} ({{tab:levers}}{', {sec:trends}' if r['robust'] else ''}).")
+                       f"{held} ({{tab:levers}}{', {sec:trends}' if r['robust'] else ''}{both.get(f, '')}).")
     out += _rating_optimum(ctx)
     return out
 

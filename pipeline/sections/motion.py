@@ -11,7 +11,7 @@ from pipeline.document import glossary
 from pipeline.document import study_figures as sf
 from pipeline.document.model import Figure, Paragraph
 from pipeline.sections import section
-from pipeline.sections.context import Context
+from pipeline.sections.context import Context, NotRun
 from pipeline.study.design import FACTORS
 
 
@@ -22,6 +22,18 @@ def _names() -> dict:
 def _figure(ctx: Context, fig, id: str, caption: str) -> Figure:
     svg, _ = sf.save(fig, ctx.figdir / id)
     return Figure(id, caption, svg)
+
+
+def drawn(ctx: Context) -> set:
+    """The ids of the figures this section draws from the stage outputs (empty when the matrix wrote no poses, and
+    the section is not run): the pulse and the interaction always, the side view and the histories when the
+    poses hold the cells of conclusion 3."""
+    try:
+        poses = json.loads(ctx.path("matrix", "poses.json").read_text())
+    except NotRun:
+        return set()
+    have = {c["test"] for c in poses.get("cells", [])}
+    return {"pulse", "dx_kupper"} | ({"side_view", "histories"} if set(sf.conclusion_3_tests()) <= have else set())
 
 
 @section("motion", "The model in motion", stage="pipeline.matrix",
