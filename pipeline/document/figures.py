@@ -86,7 +86,7 @@ def comparison(side: pd.DataFrame, criteria: dict, rho: dict, path: Path) -> Pat
     return _save(fig, path)
 
 
-def _label_points(fig, ax, points, size=5.5):
+def _label_points(fig, ax, points, size=7.0):
     """Number the points without letting two labels overlap: points at one place share a label ("3, 9"),
     each label takes the first free place of four around its point, and a label with no free place is left
     out (the table beside the figure lists every cell). The figure's layout must be final."""

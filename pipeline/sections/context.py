@@ -117,13 +117,19 @@ class Context:
             raise ReportError(f"inputs.{key}: cannot read {p} as JSON: {e}") from None
 
     def figure(self, id: str, caption: str, key: str, stem: str, width: float = 1.0) -> Figure:
-        """A stage's figure: its SVG (vector) when it wrote one, with its PNG beside it, else its PNG."""
+        """A stage's figure: its SVG (vector) when it wrote one, with its PNG beside it, else its PNG; a figure the
+        stage drew for print (its PDF beside the SVG, text as text) is vector in the PDF too."""
         try:
             png = self.path(key, f"{stem}.png")
         except NotRun:
             png = None
         try:
-            return Figure(id, caption, self.path(key, f"{stem}.svg"), width, raster=png)
+            svg = self.path(key, f"{stem}.svg")
+            try:
+                self.path(key, f"{stem}.pdf")
+                return Figure(id, caption, svg, width)
+            except NotRun:
+                return Figure(id, caption, svg, width, raster=png)
         except NotRun:
             if png is None:
                 raise

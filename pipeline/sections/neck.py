@@ -83,7 +83,7 @@ def _rig_figures(ctx: Context) -> list:
     rig_figs = []
     for stem, cap in figs:
         try:
-            rig_figs.append(ctx.figure(f"neck_{stem}", cap, "neck", stem, width=0.6 if stem == "tarriere" else 1))
+            rig_figs.append(ctx.figure(f"neck_{stem}", cap, "neck", stem))
         except NotRun:
             pass
     if rig_figs:
@@ -104,7 +104,7 @@ def _minisled(ctx: Context, mini: dict) -> list:
                       ("minisled_separation", "How strongly each neck separates the three headrests, per "
                                               "measure and on average.")):
         try:
-            figs.append(ctx.figure(f"neck_{stem}", cap, "neck", stem, width=0.6 if "sep" in stem else 1))
+            figs.append(ctx.figure(f"neck_{stem}", cap, "neck", stem))
         except NotRun:
             pass
     refs = " (" + ", ".join(f"{{fig:{f.id}}}" for f in figs) + ")" if figs else ""
