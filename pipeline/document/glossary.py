@@ -13,6 +13,7 @@ from pathlib import Path
 from omegaconf import OmegaConf
 
 CONF = Path(__file__).resolve().parents[2] / "conf"
+RATINGS = CONF / "ratings" / "euroncap.yaml"  # the rating criteria's names (an unnamed output's fallback)
 
 
 @functools.cache
@@ -49,7 +50,7 @@ def criterion(key: str) -> str:
 @functools.cache
 def _rated_names() -> dict:
     """output key -> the name of the rating criterion that reads it (conf/ratings/euroncap.yaml)."""
-    cfg = OmegaConf.to_container(OmegaConf.load(CONF / "ratings" / "euroncap.yaml"))
+    cfg = OmegaConf.to_container(OmegaConf.load(RATINGS))
     return {c["key"]: n for sev in cfg["severities"].values() for n, c in sev["criteria"].items()}
 
 
