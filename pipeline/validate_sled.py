@@ -80,6 +80,73 @@ def _components_figure(all_curves, path):
     fig.tight_layout()
     fig.savefig(path, dpi=80)
     plt.close(fig)
+    _components_print(all_curves, path.with_suffix(""))
+
+
+def _components_print(all_curves, stem: Path) -> None:
+    """The rigs drawn for print (SVG and PDF, text as text, at most four panels): the rigs that share their axes
+    (load against deflection ...) in one panel, a colour a part, solid the global model and dashed the advanced,
+    the configured curve dotted black; deflections in mm, rotations in deg."""
+    from pipeline.document import study_figures as sf
+
+    plt = pyplot()
+    groups: dict = {}
+    for model, curves in all_curves.items():
+        for name, (df, x, y, xu, yu) in sorted(curves.items()):
+            groups.setdefault((x, y, xu, yu), {}).setdefault(name, []).append((model, df))
+    if len(groups) > sf.MAX_PANELS:
+        raise ValueError(f"{len(groups)} kinds of rig: a printed figure has at most {sf.MAX_PANELS} panels")
+    scale = {"m": (1e3, "mm"), "rad": (180 / np.pi, "deg")}
+    colours = ("tab:blue", "tab:orange", "tab:green", "tab:purple")
+    with plt.rc_context(sf.STYLE):
+        fig, axs = plt.subplots(1, len(groups), figsize=(sf.WIDTH_IN, 2.4), squeeze=False)
+        for a, ((x, y, xu, yu), parts) in zip(axs[0], groups.items()):
+            fx, ux = scale.get(xu, (1.0, xu))
+            fy, uy = scale.get(yu, (1.0, yu))
+            for c, (name, runs) in zip(colours, parts.items()):
+                for k, (model, df) in enumerate(runs):
+                    a.plot(df[x] * fx, df[y] * fy, color=c, ls=("-", "--")[k % 2], lw=1.0,
+                           label=name.replace("_", " ") if k == 0 else None)
+                a.plot(runs[0][1][x] * fx, runs[0][1]["expected"] * fy, "k:", lw=0.8)
+            a.set_xlabel(f"{x.replace('_', ' ')} ({ux})")
+            a.set_ylabel(f"{y.replace('_', ' ')} ({uy})")
+            a.grid(alpha=0.3, lw=0.5)
+            a.legend(frameon=False, fontsize=7)
+        fig.subplots_adjust(left=0.08, right=0.99, bottom=0.2, top=0.95, wspace=0.45)
+    sf.save(fig, stem)
+
+
+# the channels the printed sled figure shows (at most four panels): the study's indicators' channels and the seatback
+PRINT_CHANNELS = ("head_torso_angle", "oc_my", "c7t1_my", "recliner_rot")
+
+
+def _sled_print(results, severity, stem: Path) -> None:
+    """The sled runs drawn for print: PRINT_CHANNELS against time, a line a seatback model."""
+    from pipeline.document import glossary
+    from pipeline.document import study_figures as sf
+
+    plt = pyplot()
+    label = {ch: lb for ch, lb, _ in CHANNELS}
+    with plt.rc_context(sf.STYLE):
+        fig, axs = plt.subplots(1, len(PRINT_CHANNELS), figsize=(sf.WIDTH_IN, 2.2), squeeze=False)
+        for a, ch in zip(axs[0], PRINT_CHANNELS):
+            for model, df in results.items():
+                if ch in df:
+                    col = column(df, ch) if ch in FILTERED else ch
+                    a.plot(df["t"] * 1000, df[col], label=glossary.seatback(model))
+            a.set_title("\n".join(_wrap(label[ch], 20)), pad=3)
+            a.grid(alpha=0.3, lw=0.5)
+        fig.supxlabel("time from pulse start (ms)", y=0.1, fontsize=8)
+        h, lb = axs[0, 0].get_legend_handles_labels()
+        fig.legend(h, lb, loc="lower center", ncol=len(lb), frameon=False, borderaxespad=0.1)
+        fig.subplots_adjust(left=0.07, right=0.99, bottom=0.3, top=0.84, wspace=0.45)
+    sf.save(fig, stem)
+
+
+def _wrap(text: str, width: int) -> list[str]:
+    import textwrap
+
+    return textwrap.wrap(text, width)
 
 
 def _peak(df, ch, how):
@@ -131,6 +198,7 @@ def sled(results, severity, path) -> list:
     fig.tight_layout()
     fig.savefig(path, dpi=80)
     plt.close(fig)
+    _sled_print(results, severity, path.with_suffix(""))
     return rows
 
 

@@ -62,7 +62,10 @@ def sled_section(ctx: Context) -> list:
                                 f"{worst['model']} {worst['part']}); this checks the implementation, not the seat.")
     try:
         comp_fig = [ctx.figure("components", "Component rigs: simulated and configured load-deflection "
-                               "(moment-rotation) curves of both seatback models.", "sled", "components")]
+                               "(moment-rotation) curves of both seatback models" + (
+                                   " (solid: the global model, dashed: the advanced, dotted: the configured curve; "
+                                   "a colour a part)." if _printed(ctx, "components") else "."), "sled",
+                               "components")]
     except NotRun:
         comp_fig = []
     refs = "{tab:components}" + (f" and {refs_to(comp_fig)}" if comp_fig else "")
@@ -120,10 +123,22 @@ def sled_section(ctx: Context) -> list:
     for v in sorted(sc["severity_kmh"].unique(), reverse=True):
         try:
             runs.append(ctx.figure(f"sled_{v:g}", f"Sled runs at {v:g} km/h, global and advanced seatback model "
-                                   f"({sled_neck}): accelerations, head-to-torso extension, neck loads, seatback "
-                                   "rotation and contact forces against time.", "sled", f"sled_{v:g}kmh"))
+                                   f"({sled_neck}): " + ("head-to-torso extension, upper and lower neck moments "
+                                   "and seatback rotation against time (the accelerations and contact forces are "
+                                   "in the comparison table)." if _printed(ctx, f"sled_{v:g}kmh") else
+                                   "accelerations, head-to-torso extension, neck loads, seatback rotation and "
+                                   "contact forces against time."), "sled", f"sled_{v:g}kmh"))
         except NotRun:
             pass
     if runs:
         out.append(Paragraph(f"{refs_to(runs)} show{'s' if len(runs) == 1 else ''} the runs' time histories."))
     return out + runs
+
+
+def _printed(ctx: Context, stem: str) -> bool:
+    """Whether the sled stage drew this figure for print (its PDF beside the SVG)."""
+    try:
+        ctx.path("sled", f"{stem}.pdf")
+        return True
+    except NotRun:
+        return False
