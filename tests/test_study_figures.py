@@ -377,3 +377,23 @@ def test_the_sensitivity_design_map_is_printed_with_the_criteria_closest_to_thei
                              ["head-to-headrest distance (cm)", "upper frame stiffness (N/cm)", "All limits met"])
     assert "lower neck My flexion" in words and "Nkm" in words and "upper neck Fx+" in words
     assert "NIC" not in words  # far from its limit: not drawn
+
+
+def test_the_stages_rig_and_sled_figures_are_printable(tmp_path):
+    """The sled stage's figures drawn for print (pipeline/validate_sled.py): at most four panels, the reader's
+    names, the report's units (mm, deg), text as text at 7 pt or more."""
+    from pipeline import validate_sled as vs
+
+    d = pd.DataFrame({"x": np.linspace(0, 0.04, 9), "y": np.linspace(0, 3600, 9)}).assign(expected=lambda f: f["y"])
+    r = pd.DataFrame({"a": np.linspace(0, 0.2, 9), "m": np.linspace(0, 700, 9)}).assign(expected=lambda f: f["m"])
+    curves = {"global": {"upper_seatback": (d, "x", "y", "m", "N"), "recliner": (r, "a", "m", "rad", "N m")},
+              "advanced": {"upper_seatback": (d, "x", "y", "m", "N"), "lower_seatback": (d, "x", "y", "m", "N")}}
+    vs._components_print(curves, tmp_path / "components")
+    _check_printable(tmp_path / "components.svg", tmp_path / "components.pdf",
+                     ["upper seatback", "lower seatback", "(mm)", "(deg)"])
+    t = np.linspace(0, 0.25, 50)
+    run = pd.DataFrame({"t": t, **{ch: np.sin(t * 20) for ch in vs.PRINT_CHANNELS},
+                        **{f"{ch}_cfc600": np.sin(t * 20) for ch in vs.PRINT_CHANNELS}})
+    vs._sled_print({"global": run, "advanced": run}, 15.0, tmp_path / "sled")
+    words = _check_printable(tmp_path / "sled.svg", tmp_path / "sled.pdf", ["time from pulse start (ms)"])
+    assert "global seatback model" in words
