@@ -41,6 +41,7 @@ ROOT = Path(__file__).resolve().parents[2]
 WIDTH_IN = 6.7   # the A4 body width the figures are drawn at, inches
 MIN_PT = 7.0     # the smallest text on a figure at its printed size, pt
 MAX_PANELS = 4
+MAX_HEIGHT_IN = 6.3  # the tallest figure the report's PDF prints at its drawn size (62 % of the A4 text height)
 STYLE = {
     "font.family": "DejaVu Sans", "font.size": 8, "axes.titlesize": 8, "axes.labelsize": 8,
     "xtick.labelsize": 7.5, "ytick.labelsize": 7.5, "legend.fontsize": 7.5, "figure.titlesize": 8,
@@ -179,7 +180,7 @@ def side_view(cells: list[dict], factors=("k_joint", "d_x"), names: Mapping | No
     cols = 2 if n > 1 else 1
     rows = int(np.ceil(n / cols))
     ph = (WIDTH_IN / cols - 0.25) * (ylim[1] - ylim[0]) / (xlim[1] - xlim[0])
-    height = rows * ph + 0.9
+    height = min(rows * ph + 0.9, MAX_HEIGHT_IN)  # taller, the PDF would shrink it and its text below MIN_PT
     fig, axes = _figure(height, rows, cols, sharex=True, sharey=True)
     with plt.rc_context(STYLE):
         fig.subplots_adjust(left=0.075, right=0.985, bottom=0.76 / height, top=1 - 0.22 / height, wspace=0.04,
