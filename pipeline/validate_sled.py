@@ -108,8 +108,8 @@ def _components_print(all_curves, stem: Path) -> None:
                     a.plot(df[x] * fx, df[y] * fy, color=c, ls=("-", "--")[k % 2], lw=1.0,
                            label=name.replace("_", " ") if k == 0 else None)
                 a.plot(runs[0][1][x] * fx, runs[0][1]["expected"] * fy, "k:", lw=0.8)
-            a.set_xlabel(f"{x.replace('_', ' ')} ({ux})")
-            a.set_ylabel(f"{y.replace('_', ' ')} ({uy})")
+            a.set_xlabel(f"{x.removesuffix('_' + xu).replace('_', ' ')} ({ux})")  # rotation_deg: "rotation (deg)"
+            a.set_ylabel(f"{y.removesuffix('_' + yu).replace('_', ' ')} ({uy})")
             a.grid(alpha=0.3, lw=0.5)
             a.legend(frameon=False, fontsize=7)
         fig.subplots_adjust(left=0.08, right=0.99, bottom=0.2, top=0.95, wspace=0.45)
