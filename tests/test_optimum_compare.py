@@ -121,6 +121,10 @@ def test_the_report_says_which_criterion_wants_the_stiff_upper_frame_with_the_ru
     assert "Moved to 50 N/cm" in long and "the indicators' sum rises from 1.30 to 2.70" in long
     b = said({**RUN, "oc_fx_max": 82.5, "c7t1_my_max": 37.8})  # a capping limit broken in the swap: said
     assert "lower neck My flexion exceeds its capping (37.8 N m against 30.0 N m), which zeroes the rating" in b
+    ctx = _ctx({**RUN, "oc_fx_max": 82.5}, -3.0)  # the whole loss from one criterion: said so
+    ctx.files["details.json"]["compare"]["runs"][1]["rating_points"] = 2.8 - 0.1306
+    whole = " ".join(optimum_compare.sentence(ctx, optimum_compare.facts(ctx), short=True))
+    assert "loses 0.13 of its 2.80 points: all of them upper neck Fx+'s (62 N → 82 N)" in whole
     c = said({**RUN, "oc_fx_max": 82.5}, mu=+3.0)  # the sensitivity's mean effect as the matrix's: no contrast
     assert "raises 5 of 5" in c and "depends on the rest of the seat" not in c
     assert len({a, b, c}) == 3

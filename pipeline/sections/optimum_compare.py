@@ -94,9 +94,10 @@ def sentence(ctx: Context, f: dict, short: bool = False) -> list[str]:
                 + (f", the indicators' optimum{'' if short else ' (the least sum of each indicator over its mean over the runs)'} at "
                    f"{shown(r1[p], u)}" if r1 else ""))
         d = s["driver_row"]
-        why = (f"{glossary.rated(s['driver'], lim)} loses {-d['points']:.2f} of them "
-               f"({_value(d['value_optimum'], d['unit'])} → {_value(d['value_swap'], d['unit'])})"
-               if s["driver_by"] == "points" and d else "no scored criterion loses points")
+        change = f"({_value(d['value_optimum'], d['unit'])} → {_value(d['value_swap'], d['unit'])})" if d else ""
+        why = ("no scored criterion loses points" if s["driver_by"] != "points" or not d else
+               f"all of them {glossary.rated(s['driver'], lim)}'s {change}" if abs(-d["points"] - s["lost"]) < 0.005
+               else f"{glossary.rated(s['driver'], lim)} loses {-d['points']:.2f} of them {change}")
         caps = (", and " + joined(f"{glossary.rated(o['criterion'], lim)} exceeds its capping{'' if short else ' limit'} "
                                   f"({_value(o['value'], o['unit'])} against {_value(o['capping'], o['unit'])})"
                                   for o in s["over"])
@@ -190,5 +191,6 @@ def blocks(ctx: Context) -> list:
                       f"held ({par}). " + " ".join(sentence(ctx, f))),
             Table("sens_compare", "The rating criterion by criterion at the rating's optimum, at the indicators' "
                   "optimum and with one parameter of the rating's optimum moved (sled runs; points of a scored "
-                  "criterion in brackets, 'over': at or above its capping limit).", pd.DataFrame(rows), cols,
+                  "criterion in brackets, 'over': at or above its capping limit; the rating's points before its "
+                  "capping).", pd.DataFrame(rows), cols,
                   small=True)]
