@@ -345,6 +345,8 @@ stages:
       - reference/paper_table1.csv
       - reference/paper_table2.csv
       - outputs/sensitivity/metrics.json
+      - outputs/sensitivity/details.json    # the comparison of the optima (compare), which metrics.json does not hold
+      - outputs/sensitivity/breakdown.csv
       - outputs/trends/details.json
       - outputs/trends/trends.png
     params:
