@@ -58,7 +58,8 @@ objective: rating    # rating (maximise the rating's points), indicators (minimi
 indicators: [head_angle, my_inf, fx_inf, my_sup, fx_sup]
 compare:             # optimise=true: the rating's criteria are not the study's indicators, so the two objectives
                      # may want different seats. Each objective here is optimised too, on the same surfaces, and
-                     # checked by a sled run; every optimum's run is rated criterion by criterion (breakdown.csv)
+                     # checked by a sled run; every optimum's run (the first one's alone with both lists empty) is
+                     # rated criterion by criterion (breakdown.csv)
   objectives: [indicators]
   swap: [upper_frame]  # and the first optimum run with each of these parameters at each compared optimum's value
                        # and at the end of its range farther from the optimum (one sled run each): the criteria

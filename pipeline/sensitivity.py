@@ -342,7 +342,7 @@ def run(cfg, evaluator, space: Space, outputs: list[str], rating: dict | None) -
                 best["simulated"][obj] = float(gsa.indicator_sum(yv, means)[0])
                 best["error_indicators"] = surface.derived_cv(ind, lambda df: gsa.indicator_sum(df, means))
         res["optimum"] = best
-        if rating is not None and len(yv) and len(cfg.compare.objectives):
+        if rating is not None and len(yv):  # the optimum's breakdown (breakdown.csv), and the compared ones
             res["compare"] = gsa_compare.compare(res, cfg, space, evaluator, rating, means, held)
             res["compare_summary"] = gsa_compare.summary(res["compare"], means)
     return res
