@@ -58,7 +58,7 @@ def facts(ctx: Context) -> dict | None:
                       "indicators": run["indicators"], "driver": s["driver"], "driver_by": s["driver_by"],
                       "lost": runs["optimum"]["rating_points"] - run["rating_points"],
                       "driver_row": crit.get(s["driver"]), "over": over.to_dict(orient="records"),
-                      "mu_negative": int((mu["value"] < 0).sum()), "mu_count": int(len(mu))})
+                      "mu_negative": int((mu["value"] < 0).sum()), "mu_count": len(mu)})
     return {"runs": runs, "bounds": m["bounds"], "swaps": swaps, "means": c["indicator_means"]}
 
 
@@ -162,7 +162,7 @@ def blocks(ctx: Context) -> list:
         if n in RUN_NAMES:
             head[n] = RUN_NAMES[n]
         else:
-            _, obj, p = n.split(":")
+            p = n.split(":")[2]
             v = f["runs"][n][p]
             head[n] = f"{glossary.parameter(p).capitalize()} {shown(v, f['bounds'][p][2])}"
     rows = []
