@@ -254,6 +254,8 @@ stages:
           - surface
           - maps
           - objective
+          - indicators
+          - compare
     outs:
       - outputs/sensitivity/samples.csv:
           cache: false
@@ -266,6 +268,8 @@ stages:
       - outputs/sensitivity/surface.csv:
           cache: false
       - outputs/sensitivity/optimum.csv:
+          cache: false
+      - outputs/sensitivity/breakdown.csv:
           cache: false
       - outputs/sensitivity/maps:
           cache: false
@@ -341,6 +345,8 @@ stages:
       - reference/paper_table1.csv
       - reference/paper_table2.csv
       - outputs/sensitivity/metrics.json
+      - outputs/sensitivity/details.json    # the comparison of the optima (compare), which metrics.json does not hold
+      - outputs/sensitivity/breakdown.csv
       - outputs/trends/details.json
       - outputs/trends/trends.png
     params:
