@@ -70,8 +70,10 @@ def _components_figure(all_curves, path):
             if name not in curves:
                 continue
             df, x, y, xu, yu = curves[name]
-            a.plot(df[x], df[y], label=f"{model}: simulated")
-            a.plot(df[x], df["expected"], "k--", lw=0.8, label=f"{model}: configured")
+            up, down = df[df["phase"] == "load"], df[df["phase"] == "unload"]
+            line, = a.plot(up[x], up[y], label=f"{model}: simulated, loading")
+            a.plot(down[x], down[y], color=line.get_color(), alpha=0.45, lw=0.8, label=f"{model}: unloading")
+            a.plot(up[x], up["expected"], "k--", lw=0.8, label=f"{model}: configured loading law")
             a.set_xlabel(f"{x} ({xu})")
             a.set_ylabel(f"{y} ({yu})")
         a.set_title(name.replace("_", " "))
@@ -85,8 +87,10 @@ def _components_figure(all_curves, path):
 
 def _components_print(all_curves, stem: Path) -> None:
     """The rigs drawn for print (SVG and PDF, text as text, at most four panels): the rigs that share their axes
-    (load against deflection ...) in one panel, a colour a part, solid the global model and dashed the advanced,
-    the configured curve dotted black; deflections in mm, rotations in deg."""
+    (load against deflection ...) in one panel, a colour a part, solid the global model and dashed the advanced;
+    the loading phase in full colour over the configured loading law (dotted black, which the table's errors
+    compare it with), the unloading phase lighter (it follows the part's hysteresis, not the loading law);
+    deflections in mm, rotations in deg."""
     from pipeline.document import study_figures as sf
 
     plt = pyplot()
@@ -105,9 +109,11 @@ def _components_print(all_curves, stem: Path) -> None:
             fy, uy = scale.get(yu, (1.0, yu))
             for c, (name, runs) in zip(colours, parts.items()):
                 for k, (model, df) in enumerate(runs):
-                    a.plot(df[x] * fx, df[y] * fy, color=c, ls=("-", "--")[k % 2], lw=1.0,
+                    up, down = df[df["phase"] == "load"], df[df["phase"] == "unload"]
+                    a.plot(up[x] * fx, up[y] * fy, color=c, ls=("-", "--")[k % 2], lw=1.0,
                            label=name.replace("_", " ") if k == 0 else None)
-                a.plot(runs[0][1][x] * fx, runs[0][1]["expected"] * fy, "k:", lw=0.8)
+                    a.plot(down[x] * fx, down[y] * fy, color=c, ls=("-", "--")[k % 2], lw=0.6, alpha=0.45)
+                    a.plot(up[x] * fx, up["expected"] * fy, "k:", lw=0.8)  # the configured loading law
             a.set_xlabel(f"{x.removesuffix('_' + xu).replace('_', ' ')} ({ux})")  # rotation_deg: "rotation (deg)"
             a.set_ylabel(f"{y.removesuffix('_' + yu).replace('_', ' ')} ({uy})")
             a.grid(alpha=0.3, lw=0.5)

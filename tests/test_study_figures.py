@@ -384,8 +384,11 @@ def test_the_stages_rig_and_sled_figures_are_printable(tmp_path):
     names, the report's units (mm, deg), text as text at 7 pt or more."""
     from pipeline import validate_sled as vs
 
-    d = pd.DataFrame({"x": np.linspace(0, 0.04, 9), "y": np.linspace(0, 3600, 9)}).assign(expected=lambda f: f["y"])
-    r = pd.DataFrame({"a": np.linspace(0, 0.2, 9), "m": np.linspace(0, 700, 9)}).assign(expected=lambda f: f["m"])
+    phase = ["load"] * 5 + ["unload"] * 4  # a rig's table: out and back
+    d = pd.DataFrame({"x": np.linspace(0, 0.04, 9), "y": np.linspace(0, 3600, 9), "phase": phase}
+                     ).assign(expected=lambda f: f["y"])
+    r = pd.DataFrame({"a": np.linspace(0, 0.2, 9), "m": np.linspace(0, 700, 9), "phase": phase}
+                     ).assign(expected=lambda f: f["m"])
     curves = {"global": {"upper_seatback": (d, "x", "y", "m", "N"), "recliner": (r, "a", "m", "rad", "N m")},
               "advanced": {"upper_seatback": (d, "x", "y", "m", "N"), "lower_seatback": (d, "x", "y", "m", "N")}}
     vs._components_print(curves, tmp_path / "components")

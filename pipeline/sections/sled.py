@@ -63,8 +63,9 @@ def sled_section(ctx: Context) -> list:
     try:
         comp_fig = [ctx.figure("components", "Component rigs: simulated and configured load-deflection "
                                "(moment-rotation) curves of both seatback models" + (
-                                   " (solid: the global model, dashed: the advanced, dotted: the configured curve; "
-                                   "a colour a part)." if _printed(ctx, "components") else "."), "sled",
+                                   " (solid: the global model, dashed: the advanced; a colour a part; full colour "
+                                   "the loading, which the table compares with the configured loading law, dotted; "
+                                   "lighter the unloading, which follows the part's hysteresis)." if _printed(ctx, "components") else "."), "sled",
                                "components")]
     except NotRun:
         comp_fig = []
