@@ -4,7 +4,8 @@ A `Channel` holds the column's name, its SI unit (the unit of channels.csv), its
 its ISO-MME 1.6 code, name and sign text where the channel is written to an ISO-MME data set (models/isomme.py;
 the ISO unit follows from the SI unit, `ISO_UNIT`), and its filter class where SAE J211 filters it
 (models/filters.py adds `<name>_cfc<N>` at the class's CFC). `CHANNELS` (name -> (unit, convention)), the
-ISO-MME table, the filter classes and channels.json are derived from `CATALOGUE`: a new channel is one entry.
+ISO-MME table, the filter classes and channels.json are derived from `CATALOGUE`: a new channel is one entry; the
+seat parts' contact forces and deflections are generated from their table (models/seat_parts.py).
 
 Loads are SAE J211: load on the part above the section by the part below, in that part's local axes (x forward,
 y right, z down): Fx+ pushes the head forward (rear-impact shear), Fz+ tension, My+ flexion, My- extension.
@@ -13,6 +14,8 @@ Angles about SAE +y (right): positive is a rearward (nose-up) rotation.
 from __future__ import annotations
 
 from typing import NamedTuple
+
+from . import seat_parts
 
 
 class Channel(NamedTuple):
@@ -32,6 +35,23 @@ FILTER_CLASSES = {"head_acceleration": 1000, "t1_acceleration": 180, "neck_force
 
 # SI unit of the table -> the default unit of its physical dimension in ISO-MME RED B, in its spelling
 ISO_UNIT = {"m/s^2": "m/(s*s)", "m/s": "m/s", "m": "m", "deg": "rad", "N": "N", "N m": "Nm", "J": "J"}
+
+def _seat_forces() -> list:
+    """The contact force of each seat part (models/seat_parts.py), in the catalogue's order of the parts."""
+    return [Channel(f"f_{p.contact}", "N", "normal contact force, >= 0" + _only(p), iso=(*p.force_iso, ">= 0"))
+            for p in seat_parts.listed()]
+
+
+def _seat_deflections() -> list:
+    """The deflection of each sprung seat part along its slide (models/seat_parts.py)."""
+    return [Channel(f"{p.name}_defl", "m", p.deflection[0], iso=tuple(p.deflection[1:]))
+            for p in seat_parts.listed() if p.deflection is not None]
+
+
+def _only(p) -> str:
+    """The note of a part that only some seatback models have."""
+    return "" if set(p.models) == set(seat_parts.ALL) else f" ({' and '.join(p.models)} seatback)"
+
 
 CATALOGUE = (
     Channel("t", "s", "time from pulse start"),
@@ -92,26 +112,8 @@ CATALOGUE = (
         cfc="neck_moment"),
     Channel("f_head_headrest", "N", "normal contact force, >= 0",
         iso=("11HERE000000FO00", "Head to head restraint normal contact force", ">= 0")),
-    Channel("f_thorax_upper_plane", "N", "normal contact force, >= 0",
-        iso=("11SEBAUP0000FO00", "Thorax to upper seat-back plane normal force", ">= 0")),
-    Channel("f_pelvis_lower_plane", "N", "normal contact force, >= 0",
-        iso=("11SEBALO0000FO00", "Pelvis to lower seat-back plane normal force", ">= 0")),
-    Channel("f_cushion", "N", "normal contact force, >= 0",
-        iso=("11SEPN000000FO00", "Occupant to seat cushion normal force", ">= 0")),
-    Channel("f_floor", "N", "normal contact force, >= 0",
-        iso=("11FOWE000000FO00", "Feet to floor normal force", ">= 0")),
-    Channel("f_thorax_upper_cross_member", "N", "normal contact force, >= 0 (advanced seatback)",
-        iso=("11SECMUP0000FO00", "Thorax to upper seat-back cross member normal force (advanced seat back)", ">= 0")),
-    Channel("f_pelvis_lower_beam", "N", "normal contact force, >= 0 (advanced seatback)",
-        iso=("11SEFRLO0000FO00", "Pelvis to lower seat-back beam normal force (advanced seat back)", ">= 0")),
-    Channel("upper_plane_defl", "m", "upper plane deflection into the seatback, positive rearward",
-        iso=("11SEBAUP0000DS00", "Upper seat-back plane deflection", "into the seat back, rearward positive")),
-    Channel("lower_plane_defl", "m", "lower plane deflection into the seatback, positive rearward",
-        iso=("11SEBALO0000DS00", "Lower seat-back plane deflection", "into the seat back, rearward positive")),
-    Channel("upper_beam_defl", "m", "upper cross member deflection, positive rearward (advanced seatback)",
-        iso=("11SECMUP0000DS00", "Upper seat-back cross member deflection (advanced seat back)", "rearward positive")),
-    Channel("lower_beam_defl", "m", "lower beam deflection, positive rearward (advanced seatback)",
-        iso=("11SEFRLO0000DS00", "Lower seat-back beam deflection (advanced seat back)", "rearward positive")),
+    *_seat_forces(),
+    *_seat_deflections(),
     Channel("headrest_defl", "m", "headrest support deflection, positive rearward (production headrest only)",
         iso=("11HERE000000DS00", "Head restraint support deflection", "rearward positive")),
     Channel("headrest_x", "m", "headrest face reference point (level with the settled head's rearmost point) in the "

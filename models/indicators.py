@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from . import seat_parts
 from .filters import column
 
 
@@ -78,4 +79,4 @@ UNITS = {"head_angle": "deg", "my_inf": "N m", "fx_inf": "N", "my_sup": "N m", "
          "recliner_rotation_max": "deg", "recliner_plastic_final": "deg",
          "recliner_elastic_max": "deg",
          "head_headrest_force_max": "N",
-         **{f"{p}_defl_max": "m" for p in ("upper_plane", "lower_plane", "upper_beam", "lower_beam", "headrest")}}
+         **{f"{p}_defl_max": "m" for p in (*seat_parts.sprung(), "headrest")}}  # each slide's (models/seat_parts.py)

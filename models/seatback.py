@@ -19,6 +19,8 @@ is a slide of the seat tree (`Seat.slides`) loaded by one or more tabulated law 
 takes (polyurethane foam returns only part of it); the frame unloads along a line `frame_unloading` times as
 steep as its steepest loading slope and keeps the rest as a set (a bent steel frame); a part pressed through its
 travel meets the seatback structure, an elastic stop. The headrest (models/headrest.py) adds its own slide.
+The parts are the rows of models/seat_parts.py: `build` places the seatback on its recliner, then builds each part
+of the model by its kind (`KINDS`: plane, beam, surface), in the table's order.
 Joint signs: recliner rotation is positive about +y, so a rearward rotation of the seatback is negative; slide
 deflection is positive into the seatback (rearward).
 """
@@ -26,7 +28,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from enum import StrEnum
+from typing import NamedTuple
 
 import numpy as np
 
@@ -34,10 +36,8 @@ from .curves import Curve, engaged_after
 from .errors import ConfigError
 from .laws import two_sided
 from .planar import PRI, REV, Link
-
-# seatback.model (conf/seatback): the global model (the study's Figure 10) or the advanced one (its Figure 11);
-# a config holds it as its name ("global" is a Python keyword: the functional form)
-Model = StrEnum("Model", ["global", "advanced"])
+from .seat_parts import BY_NAME, PARTS, Model
+from .seat_parts import of as parts
 
 
 def load_curve(c) -> Curve:
@@ -132,10 +132,87 @@ def frame_laws(design, k_upper_springs: int = 1) -> dict:
             "lower": load_curve(design.k_lower.curve)}
 
 
+def node(b, key):
+    """The config of a part (models/seat_parts.py `key`, a dotted path under `seatback`), None when it is absent."""
+    for k in key.split("."):
+        if b is None or k not in b:
+            return None
+        b = b[k]
+    return b
+
+
+def _pairs(seat, part, circles, link, cfg, **segment) -> None:
+    """A contact pair of the part's interface for each occupant circle that meets it."""
+    for nm in circles:
+        seat.pairs.append(dict(name=part.contact, circle=nm, seat_link=link, **segment, cfg=cfg,
+                               law=load_curve(cfg.law)))
+
+
+def _plane(seat, b, part, c, ctx) -> None:
+    """A plane on a slide perpendicular to the seatback, placed `gap` clear of the occupant's circles; its law
+    the foam and, in the global model, the frame of its design factor once the foam is pressed `frame_depth`."""
+    us, ns = seat.us, seat.ns
+    names = ctx["circles"](part)
+    off = _place_line(ctx["circles_w"], names, ns, b.gap)
+    ctx["face"][part.name] = off
+    smid = 0.5 * (c.s0 + c.s1)
+    origin = off * ns + smid * us  # point of the plane face, H-point at the sled origin
+    foam = load_curve(c.foam)
+    frame = ctx["frame"][part.frame] if part.frame else None
+    whole = b.model == "global" and frame is not None  # the plane spring is the whole part: its frame too
+    seat.laws[part.name] = engaged_after(foam, frame, c.frame_depth) if whole else foam
+    j = seat.add_slide(part.name, origin - seat.pivot, b.plane_mass, -ns, b.plane_damping)
+    seat.add_term(part.name, two_sided(foam, None), loss=c.foam_loss)
+    seat.add_term(part.name, two_sided(stop(c.travel, b.bottoming_stiffness), None))
+    if whole:
+        ku = c.frame_unloading * steepest(frame)  # the frame's unloading slope
+        seat.add_term(part.name, two_sided(shifted(frame, c.frame_depth), None), ku=ku)
+    _pairs(seat, part, names, j, c.contact, a=np.zeros(2), t=us, n=ns, s0=c.s0 - smid, s1=c.s1 - smid)
+
+
+def _beam(seat, b, part, c, ctx) -> None:
+    """A rigid beam on its own slide `frame_depth` behind the face of the plane it backs; its law the frame of its
+    design factor, unloading as that plane's `frame_unloading` says."""
+    us, ns = seat.us, seat.ns
+    pl = node(b, BY_NAME[part.behind].key)
+    frame = ctx["frame"][part.frame]
+    bmid = 0.5 * (c.s0 + c.s1)
+    origin = (ctx["face"][part.behind] - pl.frame_depth) * ns + bmid * us
+    seat.laws[part.name] = frame
+    j = seat.add_slide(part.name, origin - seat.pivot, c.mass, -ns, c.damping)
+    seat.add_term(part.name, two_sided(frame, None), ku=pl.frame_unloading * steepest(frame))
+    seat.add_term(part.name, two_sided(stop(c.travel, b.bottoming_stiffness), None))
+    _pairs(seat, part, ctx["circles"](part), j, c.contact, a=np.zeros(2), t=us, n=ns, s0=c.s0 - bmid,
+           s1=c.s1 - bmid)
+
+
+def _surface(seat, b, part, c, ctx) -> None:
+    """A sled-fixed surface rising `angle_deg` forward, placed `gap` clear of the occupant's circles."""
+    ca = math.radians(c.angle_deg)
+    t = np.array([math.cos(ca), math.sin(ca)])
+    nn = np.array([-t[1], t[0]])
+    names = ctx["circles"](part)
+    off = _place_line(ctx["circles_w"], names, nn, b.gap)
+    a = off * nn + (off * math.sin(ca) / math.cos(ca)) * t  # the line's point at x = 0
+    _pairs(seat, part, names, -1, c.contact, a=a, t=t, n=nn, s0=c.x0 / math.cos(ca), s1=c.x1 / math.cos(ca))
+
+
+class Kind(NamedTuple):
+    build: object  # (seat, seatback config, part row, the part's config, context) -> None
+    along: str  # the coordinate of its extent: s along the seatback, x along the sled
+    mass: object  # (seatback config, the part's config) -> the mass it takes out of the seatback (kg)
+
+
+KINDS = {"plane": Kind(_plane, "s", lambda b, c: float(b.plane_mass)),
+         "beam": Kind(_beam, "s", lambda b, c: float(c.mass)),
+         "surface": Kind(_surface, "x", lambda b, c: 0.0)}
+assert {p.kind for p in PARTS} <= set(KINDS)
+
+
 def build(b, design, circles_w) -> Seat:
-    """circles_w: name -> (link, world centre at the reference posture, radius)."""
-    deg = math.radians
-    sa = deg(b.angle_deg)
+    """circles_w: name -> (link, world centre at the reference posture, radius). The seatback on its recliner,
+    then each part of the model (models/seat_parts.py), in the table's order."""
+    sa = math.radians(b.angle_deg)
     us = np.array([-math.sin(sa), math.cos(sa)])  # along the seatback, up
     ns = np.array([us[1], -us[0]])  # towards the occupant (forward)
     P = np.asarray(b.pivot, float)
@@ -143,77 +220,37 @@ def build(b, design, circles_w) -> Seat:
                 recliner_k=b.recliner_stiffness, recliner_m=design.k_joint.yield_moment,
                 recliner_c=b.recliner_damping, pairs=[], us=us, ns=ns, mass=float(b.mass),
                 iyy=float(b.iyy))
-    frame = frame_laws(design, int(b.k_upper_springs))
-    who = {"upper": "thorax", "lower": "pelvis"}
-    for part in ("upper", "lower"):
-        pl = b[part]
-        names = [k for k in circles_w if k.startswith(who[part])]
-        off = _place_line(circles_w, names, ns, b.gap)
-        smid = 0.5 * (pl.s0 + pl.s1)
-        origin = off * ns + smid * us  # point of the plane face, H-point at the sled origin
-        foam = load_curve(pl.foam)
-        law = engaged_after(foam, frame[part], pl.frame_depth) if b.model == "global" else foam
-        seat.laws[f"{part}_plane"] = law
-        ku = pl.frame_unloading * steepest(frame[part])  # the frame's unloading slope
-        name = f"{part}_plane"
-        j = seat.add_slide(name, origin - P, b.plane_mass, -ns, b.plane_damping)
-        seat.add_term(name, two_sided(foam, None), loss=pl.foam_loss)
-        seat.add_term(name, two_sided(stop(pl.travel, b.bottoming_stiffness), None))
-        if b.model == "global":  # the plane spring is the whole part: its frame too, once the foam is pressed
-            seat.add_term(name, two_sided(shifted(frame[part], pl.frame_depth), None), ku=ku)
-        for nm in names:
-            seat.pairs.append(dict(name=f"{who[part]}_{part}_plane", circle=nm, seat_link=j, a=np.zeros(2), t=us,
-                                   n=ns, s0=pl.s0 - smid, s1=pl.s1 - smid, cfg=pl.contact,
-                                   law=load_curve(pl.contact.law)))
-        if b.model == "advanced":
-            bm = b.beams[part]
-            bmid = 0.5 * (bm.s0 + bm.s1)
-            borigin = (off - pl.frame_depth) * ns + bmid * us
-            seat.laws[f"{part}_beam"] = frame[part]
-            name = f"{part}_beam"
-            j = seat.add_slide(name, borigin - P, bm.mass, -ns, bm.damping)
-            seat.add_term(name, two_sided(frame[part], None), ku=ku)
-            seat.add_term(name, two_sided(stop(bm.travel, b.bottoming_stiffness), None))
-            label = "upper_cross_member" if part == "upper" else "lower_beam"
-            for nm in names:
-                seat.pairs.append(dict(name=f"{who[part]}_{label}", circle=nm, seat_link=j, a=np.zeros(2), t=us,
-                                       n=ns, s0=bm.s0 - bmid, s1=bm.s1 - bmid, cfg=bm.contact,
-                                       law=load_curve(bm.contact.law)))
-
-    for part, members in (("cushion", ("buttock", "thigh")), ("floor", ("heel", "toe"))):
-        sf = b[part]
-        ca = deg(sf.angle_deg)
-        t = np.array([math.cos(ca), math.sin(ca)])
-        nn = np.array([-t[1], t[0]])
-        nms = [k for k in circles_w if k.startswith(members)]
-        off = _place_line(circles_w, nms, nn, b.gap)
-        a = off * nn + (off * math.sin(ca) / math.cos(ca)) * t  # the line's point at x = 0
-        s0, s1 = sf.x0 / math.cos(ca), sf.x1 / math.cos(ca)
-        for nm in nms:
-            seat.pairs.append(dict(name=part, circle=nm, seat_link=-1, a=a, t=t, n=nn, s0=s0, s1=s1,
-                                   cfg=sf.contact, law=load_curve(sf.contact.law)))
+    ctx = dict(circles_w=circles_w, frame=frame_laws(design, int(b.k_upper_springs)), face={},
+               circles=lambda part: [k for k in circles_w if k.startswith(part.occupant)])
+    for part in parts(b.model):
+        KINDS[part.kind].build(seat, b, part, node(b, part.key), ctx)
     return seat
 
 
 # ----------------------------------------------------------------------------- the checks across its keys
 def check_config(b, h) -> None:
-    """What the seat's keys must satisfy together (each value's own range: models.schema's table): the advanced
-    model has its two beams, every part spans a positive extent, and the seatback's mass, the whole assembly's,
-    exceeds that of the parts modelled on their own (`h`: the headrest, carried unless locked in)."""
-    if b.model == Model.advanced and (b.beams is None or set(b.beams.keys()) != {"upper", "lower"}):
-        raise ConfigError("seatback.beams: the advanced model needs beams.upper and beams.lower")
-    spans = {f"seatback.{p}": (b[p], "s") for p in ("upper", "lower")}
-    spans.update({f"seatback.{p}": (b[p], "x") for p in ("cushion", "floor")})
-    if b.model == Model.advanced:
-        spans.update({f"seatback.beams.{p}": (b.beams[p], "s") for p in ("upper", "lower")})
-    for key, (part, a) in spans.items():
-        lo, hi = part[f"{a}0"], part[f"{a}1"]
-        if not hi > lo:
-            raise ConfigError(f"{key}.{a}1 = {hi}: must be > {key}.{a}0 = {lo}")
-    parts = 2 * float(b.plane_mass) + (float(h.mass) if h.mode != "locked" else 0.0)
-    if b.model == Model.advanced:
-        parts += sum(float(b.beams[p].mass) for p in ("upper", "lower"))
-    if float(b.mass) <= parts:
-        raise ConfigError(f"seatback.mass = {b.mass:g}: must exceed the {parts:g} kg of the parts it carries (planes"
-                          + (", beams" if b.model == Model.advanced else "") + " and headrest); give the whole "
-                          "seatback's mass, its parts included")
+    """What the seat's keys must satisfy together (each value's own range: models.schema's table): the model has
+    each of its parts (models/seat_parts.py), a table of parts (`beams`) no other, every part spans a positive
+    extent, and the seatback's mass, the whole assembly's, exceeds that of the parts modelled on their own (`h`:
+    the headrest, carried unless locked in)."""
+    mine = parts(b.model)
+    tables = {}  # a table of parts (beams) -> the keys the model needs in it
+    for p in mine:
+        where, _, k = p.key.rpartition(".")
+        tables.setdefault(where or p.key, []).append(k if where else None)
+    for where, need in tables.items():
+        got = node(b, where)
+        if got is None or (need != [None] and set(got.keys()) != set(need)):
+            listed = " and ".join(f"{where}.{k}" if k else where for k in need)
+            raise ConfigError(f"seatback.{where}: the {b.model} model needs {listed}")
+    for p in mine:
+        key, c, a = f"seatback.{p.key}", node(b, p.key), KINDS[p.kind].along
+        if not c[f"{a}1"] > c[f"{a}0"]:
+            raise ConfigError(f"{key}.{a}1 = {c[f'{a}1']}: must be > {key}.{a}0 = {c[f'{a}0']}")
+    carried = [p for p in mine if KINDS[p.kind].mass(b, node(b, p.key)) > 0.0]
+    total = sum(KINDS[p.kind].mass(b, node(b, p.key)) for p in carried) + (
+        float(h.mass) if h.mode != "locked" else 0.0)
+    if float(b.mass) <= total:
+        kinds = ", ".join(dict.fromkeys(f"{p.kind}s" for p in carried))
+        raise ConfigError(f"seatback.mass = {b.mass:g}: must exceed the {total:g} kg of the parts it carries ({kinds}"
+                          " and headrest); give the whole seatback's mass, its parts included")
