@@ -61,7 +61,7 @@ def run(scene, settled=None, settle_only=False, step=None):
     T = scene.tree
     n = T.n
     F, I, S, W = scene.F.copy(), scene.I, scene.S.copy(), scene.W.copy()
-    REC = np.zeros_like(scene.REC)
+    REC = np.zeros(scene.rec_shape)
     n_settle, n_pulse = scene.n_settle, scene.n_pulse
     g = scene.g
     cid = pb.connect(pb.DIRECT)

@@ -25,6 +25,7 @@ class Result:
     q_occ: np.ndarray  # joint values at every sample (for drawings)
     q_seat: np.ndarray
     settled: dict
+    scene: object = None  # the Scene that ran (None for a run read from the result cache)
 
 
 def _local(vx, vz, ang):
@@ -131,4 +132,4 @@ def finish(scene, REC, S, ref):
     settled = dict(head_back=np.asarray(ref["head_back"]).tolist(), headrest_face=np.asarray(ref["headrest_face"]).tolist())
     q = kn.rview(REC, scene.I, "r_q")
     return Result(channels=df, indicators=ind, q_occ=q[:, :scene.no].copy(), q_seat=q[:, scene.no:].copy(),
-                  settled=settled)
+                  settled=settled, scene=scene)

@@ -53,6 +53,28 @@ def _pairs(specs, circles) -> ct.Pairs:
     )
 
 
+_LAST: list = []  # [(content key, Scene)]: the scene `scene_of` built last
+
+
+def scene_of(cfg) -> "Scene":
+    """The scene of a valid config, built once for a run: the precheck (pipeline/frame/checks.check_sim), the run
+    and its kinematics figure ask for it in turn and share the one built last for a config of the same content (a
+    scene runs any number of times: a run steps copies of its arrays). A run's Result carries its scene."""
+    import json
+
+    from omegaconf import OmegaConf
+
+    try:
+        key = json.dumps(OmegaConf.to_container(OmegaConf.create(cfg), resolve=True), sort_keys=True, default=str)
+    except Exception:  # noqa: BLE001  (a config OmegaConf cannot take as a whole: its own scene)
+        return Scene(cfg)
+    if not (_LAST and _LAST[0][0] == key):
+        _LAST[:] = [(key, Scene(cfg))]
+    scene = _LAST[0][1]
+    scene.cfg = cfg  # the caller's config object (of the same content)
+    return scene
+
+
 class Scene:
     """The built scene of a valid config: `cfg` is taken as given (the stage's edge validated it once; code that
     builds a scene from an unchecked config calls models.schema.validate first)."""
@@ -180,7 +202,8 @@ class Scene:
         cols = {name: (m if name in ("r_fx", "r_fz", "r_fn", "r_px", "r_pz") else n) for name in kn.R_BLOCKS}
         cols.update(r_x=4, r_en=6, r_hr=2)
         self.n_rows = len(range(0, self.n_pulse + 1, self.every))
-        self.F, self.I, self.S, self.W, self.REC = L.build(self.n_rows, cols)
+        self.F, self.I, self.S, self.W, rec = L.build(self.n_rows, cols)
+        self.rec_shape = rec.shape  # a run records into its own zeros of this shape (models/pump.py)
 
     def _set_surfaces(self, L=None, F=None):
         """The pairs' segments (origin, tangent, normal in the seat link frame) into the kernel's arrays (the

@@ -79,9 +79,10 @@ def check_sim(cfg, where: str = "", ctx: Context | None = None) -> None:
 
     try:
         validate(cfg)
-        from models.scene import Scene
+        from models.scene import scene_of
 
-        Scene(cfg)  # what needs the geometry (the seatback's parts, the contacts' gaps, the steps' stability)
+        scene_of(cfg)  # what needs the geometry (the seatback's parts, the contacts' gaps, the steps' stability);
+        # the run and its figure are handed this scene (models.scene.scene_of)
     except ConfigError as e:
         raise Refusal(f"{where}{e}") from None
     name = ctx.choices.get("pulse") if ctx is not None else None

@@ -125,9 +125,9 @@ def _simulate(sim: dict, code: str, location=None, cfg=None) -> dict:
     a failed run leaves nothing behind. `sim` is a valid config (checked at the stage's edge); `cfg`: the composed
     config it was taken from (saves building a config from `sim` again; not part of the cache key, it holds the
     same values)."""
-    from models.scene import Scene
+    from models.scene import Scene, scene_of
 
-    scene = Scene(OmegaConf.create(sim) if cfg is None else cfg)
+    scene = scene_of(OmegaConf.create(sim) if cfg is None else cfg)  # the precheck's, when it built it
     if location is None:
         result = scene.run()
     else:

@@ -62,13 +62,13 @@ def run_and_write(cfg, out: Path) -> dict:
             write_isomme(payload["channels"], tmp / "isomme")
         if cfg.output.figures:
             from models.record import Result
-            from models.scene import Scene
+            from models.scene import scene_of
             from pipeline.runs import figures
 
             result = Result(channels=payload["channels"], indicators=payload["indicators"], q_occ=payload["q_occ"],
                             q_seat=payload["q_seat"], settled=payload["settled"])
             figures.summary(result, tmp / "summary.png")
-            figures.kinematics(Scene(cfg), result, tmp / "kinematics.png")  # its geometry, as built (no client)
+            figures.kinematics(scene_of(cfg), result, tmp / "kinematics.png")  # the run's scene (no client)
         # the result file: a job directory with indicators.json holds a complete run
         (tmp / "indicators.json").write_text(json.dumps(payload["indicators"], indent=1))
     return dict(payload["indicators"], cached=hit)
