@@ -71,7 +71,7 @@ def objective(df: pd.DataFrame | None, table1: pd.DataFrame, weights) -> float:
 def check(cfg, ctx) -> None:
     """The precheck: at most eight parameters, each with keys the config knows and bounds that hold the start;
     a known half; a search of at least one evaluation (target=test: `check_test`)."""
-    from pipeline.frame.checks import check_choice
+    from pipeline.frame.checks import check_choice, check_search
 
     check_choice("target", cfg.target, ("study", "test"))
     if cfg.target == "test":
@@ -89,12 +89,7 @@ def check(cfg, ctx) -> None:
     base = ctx.compose("config", ["identified=none"], where="parameters: ")
     check_parameters(params, base, stated(), "is the study's stated value or the occupant's and neck's own (validated "
                      "on their rigs); accepted: seat, headrest, pulse and K-lower curve inputs")
-    s = cfg.search
-    for k in ("initial", "local"):
-        if not (isinstance(s[k], int) and s[k] >= 0):
-            raise Refusal(f"search.{k} = {s[k]}: accepted: a whole number >= 0")
-    if s.initial + s.local < 1:
-        raise Refusal("search: initial + local = 0; accepted: at least one evaluation")
+    check_search("search", cfg.search)
     for k, x in cfg.rigs.items():
         if x is not None and (isinstance(x, bool) or not isinstance(x, (int, float)) or not x > 0):
             raise Refusal(f"rigs.{k} = {x}: accepted: a positive number, or null for the validate_sled stage's")
@@ -256,11 +251,12 @@ def _rigs(fixed, space, vals, tol, settings) -> tuple[bool, list]:
     from models import rigs
     from models.scene import Scene
     from models.schema import validate
+    from models.seat_parts import Model
 
     vc = compose("validate_sled")
     rc = OmegaConf.merge(vc.rigs, {k: v for k, v in settings.items() if v is not None})
     rows = []
-    for model in ("global", "advanced"):
+    for model in Model:  # every seatback model (models/seat_parts.py)
         cfg = compose("config", overrides=fixed + ["identified=none", f"seatback={model}"] + space.overrides(vals))
         validate(cfg)
         scene = Scene(cfg)

@@ -71,6 +71,7 @@ def _run(*args, **kw):
     (["parameters.k_lower.bounds=[2.0,0.25]"], "parameters.k_lower.bounds"),
     (["fit=all"], "fit = all"),
     (["search.initial=0", "search.local=0"], "search"),
+    (["search.initial=true"], "search.initial = True: accepted: a whole number >= 0"),  # not a count
     (["rigs.speed=0"], "rigs.speed = 0"),
 ])
 def test_bad_input_is_refused_in_one_line(tmp_path, args, expect):
@@ -118,3 +119,20 @@ def test_a_short_identification_fits_one_half_and_scores_both(tmp_path):
         assert y["headrest"]["foam"]["scale"] == pytest.approx(m["parameters"]["headrest_foam"]["value"], rel=1e-5)
     else:
         assert not target.exists()
+
+
+def test_both_searches_check_their_budget_with_one_rule():
+    """identify's `search` and its target=test's `test_search` (pipeline.study.seat_fit) are one check."""
+    from omegaconf import OmegaConf
+
+    from pipeline.frame.checks import check_search
+    from pipeline.frame.messages import Refusal
+
+    for key in ("search", "test_search"):
+        for bad, line in (({"initial": -1, "local": 2}, f"{key}.initial = -1: accepted: a whole number >= 0"),
+                          ({"initial": 1, "local": 2.5}, f"{key}.local = 2.5: accepted"),
+                          ({"initial": 0, "local": 0}, f"{key}: initial + local = 0; accepted: at least one")):
+            with pytest.raises(Refusal) as e:
+                check_search(key, OmegaConf.create(bad))
+            assert str(e.value).startswith(line) and e.value.line() == f"config error: {e.value}", str(e.value)
+        check_search(key, OmegaConf.create({"initial": 0, "local": 1}))

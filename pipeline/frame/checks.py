@@ -54,6 +54,17 @@ def check_n_jobs(value, key: str = "n_jobs", null: str = "") -> None:
                       + (f", or null ({null})" if null else ""))
 
 
+def check_search(key: str, s) -> None:
+    """A search's budget (identify's `search`, its target=test's `test_search`): `initial` points of its design
+    and `local` evaluations of its local search, whole numbers >= 0, at least one evaluation in all."""
+    for k in ("initial", "local"):
+        x = s[k]
+        if isinstance(x, bool) or not isinstance(x, int) or x < 0:
+            raise Refusal(f"{key}.{k} = {x}: accepted: a whole number >= 0")
+    if s.initial + s.local < 1:
+        raise Refusal(f"{key}: initial + local = 0; accepted: at least one evaluation")
+
+
 def check_file(key: str, path, what: str = "file") -> Path:
     p = Path(str(path))
     if not p.is_file():

@@ -156,7 +156,7 @@ def _correlate_cfg(ccfg, test):
 
 
 def _check_lists(cfg) -> None:
-    from pipeline.frame.checks import check_n_jobs
+    from pipeline.frame.checks import check_n_jobs, check_search
     from pipeline.frame.messages import Refusal
 
     fit_tests, _ = test_paths(cfg)
@@ -174,12 +174,7 @@ def _check_lists(cfg) -> None:
     for k, v in (cfg.channel_weights or {}).items():
         if k not in fit or isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0:
             raise Refusal(f"channel_weights.{k} = {v}: accepted: a positive weight of a fit channel")
-    for k in ("initial", "local"):
-        x = cfg.test_search[k]
-        if isinstance(x, bool) or not isinstance(x, int) or x < 0:
-            raise Refusal(f"test_search.{k} = {x}: accepted: a whole number >= 0")
-    if cfg.test_search.initial + cfg.test_search.local < 1:
-        raise Refusal("test_search: initial + local = 0; accepted: at least one evaluation")
+    check_search("test_search", cfg.test_search)
     if not 0 < float(cfg.sensitivity.step) <= 0.5:
         raise Refusal(f"sensitivity.step = {cfg.sensitivity.step}: accepted: a share of the box in (0, 0.5]")
     check_n_jobs(cfg.n_jobs)
