@@ -7,9 +7,10 @@ the settling drag, the energy account and its guards, and the recording of a sam
 the plain numpy step in `models/reference.py` (today's vectorised functions of models/planar.py, contact.py and
 laws.py), which the tests hold it to.
 
-Data layout: the scene packs its numbers into four flat arrays (floats `F`, integers `I`, state `S`, scratch
-`W`) with named blocks; `Layout` builds them and `blk(arr, I, B)` is a view of block B inside the kernel (a
-block's start and length sit in the header of `I`). Few array arguments keep the call cheap (about 1 us).
+Data layout (models/layout.py): the scene packs its numbers into four flat arrays (floats `F`, integers `I`, state
+`S`, scratch `W`) with named blocks; `layout.Layout` builds them and `blk(arr, I, B)` is a view of block B inside
+the kernel (a block's start and length sit in the header of `I`; B one of the layout's constants `B_*`). Few array
+arguments keep the call cheap (about 1 us).
 Units SI; angles about +y (x forward, z up: positive turns x towards -z).
 """
 from __future__ import annotations
@@ -19,121 +20,30 @@ import math
 import numpy as np
 from numba import njit
 
+from . import layout
 from .laws import HALF
-
-# ----------------------------------------------------------------------------- block names
-# floats (constants of the scene; the headrest face and the enabled flags change once, after settling)
-F_BLOCKS = (
-    "mass", "iyy", "off_x", "off_z", "axis_x", "axis_z", "com_x", "com_z", "is_rev",  # tree (n)
-    "bx", "by", "bslope", "bcum",  # law bank: tables (L), segment slopes (L), cumulative energy (L + 1)
-    "h_loss", "h_ku",  # hysteresis of every law (foam energy-loss ratio; plastic unloading slope, N/m)
-    "neck_lo", "neck_hi",  # neck ranges of motion (rad)
-    "limb_k", "limb_c", "limb_q0",
-    "slide_c",  # slide damping, one per slide joint
-    "p_cx", "p_cz", "p_r", "p_ax", "p_az", "p_tx", "p_tz", "p_nx", "p_nz", "p_s0", "p_s1",  # pairs (m)
-    "p_damp", "p_inv_ramp", "p_mu", "p_kt", "p_ct", "p_dmax", "p_orient", "p_on_seat", "p_enabled",
-    "p_headrest",  # 1 for the head/headrest pairs
-    "scal",  # scalars, see SC_*
-    "pulse_a",  # sled acceleration at every pulse step (n_pulse + 2), m/s^2
+from .layout import (  # the indices: compile-time constants of the compiled functions
+    B_ACTIVE, B_AXIS_X, B_AXIS_Z, B_AXX, B_AXZ, B_BCUM, B_BSLOPE, B_BSTART, B_BX, B_BY, B_BZERO, B_CGX, B_CGZ,
+    B_COM_X, B_COM_Z, B_CX, B_CZ, B_DELTA, B_DX, B_DZ, B_FN, B_FX, B_FZ, B_H_KU, B_H_LOSS, B_ISCAL, B_IS_REV, B_IYY,
+    B_LAW_F, B_LAW_IN, B_LAW_OUT, B_LAW_X, B_LIMB_C, B_LIMB_J, B_LIMB_K, B_LIMB_Q0, B_MASS, B_NECK_HI, B_NECK_J,
+    B_NECK_LO, B_OFF_X, B_OFF_Z, B_OX, B_OZ, B_PARENT, B_PULSE_A, B_PX, B_PZ, B_P_AX, B_P_AZ, B_P_CT, B_P_CX,
+    B_P_CZ, B_P_DAMP, B_P_DMAX, B_P_ENABLED, B_P_HEADREST, B_P_INV_RAMP, B_P_KT, B_P_MU, B_P_NX, B_P_NZ, B_P_OCC,
+    B_P_ON_SEAT, B_P_ORIENT, B_P_R, B_P_S0, B_P_S1, B_P_SEAT, B_P_TX, B_P_TZ, B_Q_PREV, B_R_CGX, B_R_CGZ, B_R_EN,
+    B_R_FN, B_R_FX, B_R_FZ, B_R_HR, B_R_PX, B_R_PZ, B_R_Q, B_R_TAU, B_R_TH, B_R_VGX0, B_R_VGX1, B_R_VGZ0, B_R_VGZ1,
+    B_R_X, B_SAX, B_SAZ, B_SCAL, B_SLIDE_C, B_SLIDE_J, B_SNX, B_SNZ, B_SSCAL, B_STX, B_STZ, B_TAU_PREV, B_THETA,
+    B_U_T, B_VGX, B_VGZ, B_VX, B_VZ, B_W, B_X_MAX, E_BALANCE, E_CREATED, E_NAN, E_PENETRATION, E_TAU,
+    IS_ENERGY_EVERY, IS_EVERY, IS_I_HR0, IS_J_REC, IS_M, IS_N, IS_NO, IS_N_LAWS, IS_N_PULSE, IS_N_SETTLE, OK, SC_DT,
+    SC_E_TOL, SC_G, SC_N_DAMP, SC_N_STOP_DAMP, SC_REC_C, SC_REC_K, SC_REC_M, SC_RELAX, SC_SETTLE_DT, SS_A_PREV,
+    SS_DV, SS_E0_E, SS_E0_G, SS_E0_K, SS_EN_B, SS_EN_D, SS_EN_E, SS_EN_G, SS_EN_K, SS_EN_W, SS_ERR_A, SS_ERR_B,
+    SS_ERR_I, SS_FIRST_CONTACT, SS_HAS_E0, SS_HAS_PREV, SS_MX_PREV, SS_M_REC, SS_QP, SS_WC, SS_WP,
 )
-I_BLOCKS = (
-    "parent",  # tree (n)
-    "bstart", "bzero",  # law bank: first node of each law (laws + 1), node of x = 0
-    "neck_j", "limb_j", "slide_j",  # joint indices
-    "law_in",  # input of every law: its joint index (< n) or n + pair index (contacts)
-    "law_out",  # where every law's load goes: joint index, or n + pair index
-    "p_occ", "p_seat",  # pairs (m): occupant link, seat link (merged tree index; 0 when fixed)
-    "iscal",  # integer scalars, see IS_*
-)
-S_BLOCKS = ("sscal", "q_prev", "tau_prev", "u_t", "x_max")  # state: scalars (SS_*), arrays
-W_BLOCKS = (  # scratch
-    "theta", "ox", "oz", "axx", "axz", "dx", "dz", "w", "vx", "vz", "cgx", "cgz", "vgx", "vgz",  # n
-    "law_x", "law_f",  # laws
-    "cx", "cz", "sax", "saz", "stx", "stz", "snx", "snz", "delta", "px", "pz", "active", "fx", "fz", "fn",  # m
-)
-W_PAIR = ("cx", "cz", "sax", "saz", "stx", "stz", "snx", "snz", "delta", "px", "pz", "active", "fx", "fz", "fn")
-# recording columns (per sample row): blocks of n (joints) or m (pairs), and scalars
-R_BLOCKS = ("r_q", "r_tau", "r_vgx0", "r_vgz0", "r_vgx1", "r_vgz1", "r_cgx", "r_cgz", "r_th",
-            "r_fx", "r_fz", "r_fn", "r_px", "r_pz", "r_x", "r_en", "r_hr")  # r_x: qp, m_rec, a, dv; r_en: 6 energies; r_hr: 2
 
-_ALL = F_BLOCKS + I_BLOCKS + S_BLOCKS + W_BLOCKS + R_BLOCKS
-for _k, _name in enumerate(_ALL):
-    globals()["B_" + _name.upper()] = _k
-NB = len(_ALL)
-
-# float scalars (F block "scal")
-SC = ("rec_k", "rec_m", "rec_c", "n_damp", "n_stop_damp", "relax", "g", "e_tol", "settle_dt", "dt")
-for _k, _name in enumerate(SC):
-    globals()["SC_" + _name.upper()] = _k
-# int scalars (I block "iscal")
-IS = ("n", "m", "no", "j_rec", "n_laws", "every", "energy_every", "n_pulse", "i_hr0", "n_settle")
-for _k, _name in enumerate(IS):
-    globals()["IS_" + _name.upper()] = _k
-# state scalars (S block "sscal")
-SS = ("qp", "wp", "wc", "mx_prev", "a_prev", "has_prev", "dv", "e0_k", "e0_g", "e0_e", "has_e0",
-      "en_k", "en_g", "en_e", "en_w", "en_d", "en_b", "first_contact", "err_a", "err_b", "err_i", "m_rec")
-for _k, _name in enumerate(SS):
-    globals()["SS_" + _name.upper()] = _k
-EN_KEYS = ("energy_kinetic", "energy_gravity", "energy_elastic", "work_pulse", "energy_dissipated",
-           "energy_balance")
-
-# status codes returned by the kernel
-OK, E_NAN, E_PENETRATION, E_TAU, E_CREATED, E_BALANCE = 0, 1, 2, 3, 4, 5
-
-
-class Layout:
-    """Named blocks packed into the kernel's flat arrays: `add(name, values)`, then `build()`."""
-
-    def __init__(self):
-        self.blocks = {}
-
-    def add(self, name, values):
-        if name not in _ALL:
-            raise KeyError(f"unknown kernel block {name}")
-        self.blocks[name] = np.asarray(values)
-
-    def build(self, n_rows: int, cols: dict):
-        """(F, I, S, W, REC) with every block in place; `cols`: size of each recording block per row."""
-        header = np.zeros(2 * NB, np.int64)
-
-        def pack(names, dtype, base, default_len):
-            parts, pos = [], base
-            for name in names:
-                v = self.blocks.get(name)
-                if v is None:
-                    v = np.zeros(default_len(name), dtype)
-                v = np.asarray(v, dtype).ravel()
-                k = _ALL.index(name)
-                header[2 * k], header[2 * k + 1] = pos, v.size
-                parts.append(v)
-                pos += v.size
-            return np.concatenate(parts) if parts else np.zeros(0, dtype)
-
-        F = pack(F_BLOCKS, np.float64, 0, lambda nm: 0)
-        ints = pack(I_BLOCKS, np.int64, 2 * NB, lambda nm: 0)
-        S = pack(S_BLOCKS, np.float64, 0, lambda nm: 0)
-        W = pack(W_BLOCKS, np.float64, 0, lambda nm: 0)
-        pos = 0
-        for name in R_BLOCKS:
-            k = _ALL.index(name)
-            header[2 * k], header[2 * k + 1] = pos, cols[name]
-            pos += cols[name]
-        I = np.concatenate([header, ints])
-        REC = np.zeros((max(n_rows, 1), pos))
-        return F, I, S, W, REC
-
-
-def view(arr, I, name):
-    """Block `name` of `arr` (Python side)."""
-    k = _ALL.index(name)
-    s = int(I[2 * k])
-    return arr[s:s + int(I[2 * k + 1])]
-
-
-def rview(REC, I, name):
-    k = _ALL.index(name)
-    s = int(I[2 * k])
-    return REC[:, s:s + int(I[2 * k + 1])]
+# the layout this kernel was compiled for: numba's disk cache follows this file only, so a change of
+# models/layout.py must come with a change here (update the digest; the kernel then recompiles)
+LAYOUT_DIGEST = "6ed124ccb08dbac6"
+if layout.digest() != LAYOUT_DIGEST:
+    raise ImportError(f"models/layout.py changed (digest {layout.digest()}): set models/kernel.py LAYOUT_DIGEST to it, "
+                      "so that numba recompiles the kernel with the new layout")
 
 
 # ----------------------------------------------------------------------------- compiled pieces
@@ -326,47 +236,32 @@ def contact_geometry(F, I, W):
 
 
 @njit(cache=True)
-def step(i, k, a, h, event, record, prev_row, row, q, qd, F, I, S, W, tau, REC):
-    """The controllers of one step: joint torques `tau` of the state (q, qd) at step i (pulse step k, sled
-    acceleration a, step h). `event` 1: the pulse starts here (the works restart after this step's update);
-    `record`: write sample `row` (its start state and loads); `prev_row` >= 0: close that sample with this
-    step's velocities. Returns a status code (OK or the instability found; details in S)."""
-    isc = blk(I, I, B_ISCAL)
-    sc = blk(F, I, B_SCAL)
+def _works(q, Mx, event, prev_row, F, I, S, W, REC):
+    """The works of the step that just ended (the pulse's inertial field on the centre of mass, the controllers'
+    torques on the joints), the close of the sample it recorded (this step's velocities), and the works' restart
+    when the pulse starts here (`event` 1)."""
     ss = blk(S, I, B_SSCAL)
-    n, m, no, j_rec, n_laws = isc[IS_N], isc[IS_M], isc[IS_NO], isc[IS_J_REC], isc[IS_N_LAWS]
-    mass, iyy = blk(F, I, B_MASS), blk(F, I, B_IYY)
-    kinematics(q, qd, F, I, W)
-    th, ox, oz, w = blk(W, I, B_THETA), blk(W, I, B_OX), blk(W, I, B_OZ), blk(W, I, B_W)
-    cgx, cgz, vgx, vgz = blk(W, I, B_CGX), blk(W, I, B_CGZ), blk(W, I, B_VGX), blk(W, I, B_VGZ)
-    vx, vz = blk(W, I, B_VX), blk(W, I, B_VZ)
-    Mx = 0.0
-    for j in range(n):
-        Mx += mass[j] * cgx[j]
-    qsum = 0.0
-    for j in range(n):
-        qsum += qd[j]
-    if not (math.isfinite(Mx) and math.isfinite(qsum)):
-        return E_NAN
     q_prev, tau_prev = blk(S, I, B_Q_PREV), blk(S, I, B_TAU_PREV)
-    if ss[SS_HAS_PREV] > 0.5:  # the work of the step that just ended
+    if ss[SS_HAS_PREV] > 0.5:
         ss[SS_WP] -= ss[SS_A_PREV] * (Mx - ss[SS_MX_PREV])
         wc = 0.0
-        for j in range(n):
+        for j in range(q.size):
             wc += tau_prev[j] * (q[j] - q_prev[j])
         ss[SS_WC] += wc
     if prev_row >= 0:
-        _put(REC, prev_row, I[2 * B_R_VGX1], vgx)
-        _put(REC, prev_row, I[2 * B_R_VGZ1], vgz)
+        _put(REC, prev_row, I[2 * B_R_VGX1], blk(W, I, B_VGX))
+        _put(REC, prev_row, I[2 * B_R_VGZ1], blk(W, I, B_VGZ))
     if event == 1:
         ss[SS_WP], ss[SS_WC], ss[SS_HAS_E0] = 0.0, 0.0, 0.0
 
-    # contact geometry, then every law of the step
-    contact_geometry(F, I, W)
-    delta = blk(W, I, B_DELTA)
-    law_in, law_out = blk(I, I, B_LAW_IN), blk(I, I, B_LAW_OUT)
-    law_x, law_f = blk(W, I, B_LAW_X), blk(W, I, B_LAW_F)
-    x_max = blk(S, I, B_X_MAX)
+
+@njit(cache=True)
+def _laws(q, F, I, S, W):
+    """Every tabulated law of the step at its input (its joint's value, or its pair's penetration), with its
+    hysteresis: inputs and loads into W, the largest deflections into S."""
+    n, n_laws = blk(I, I, B_ISCAL)[IS_N], blk(I, I, B_ISCAL)[IS_N_LAWS]
+    delta, law_in = blk(W, I, B_DELTA), blk(I, I, B_LAW_IN)
+    law_x, law_f, x_max = blk(W, I, B_LAW_X), blk(W, I, B_LAW_F), blk(S, I, B_X_MAX)
     for kk in range(n_laws):
         src = law_in[kk]
         x = q[src] if src < n else delta[src - n]
@@ -375,6 +270,15 @@ def step(i, k, a, h, event, record, prev_row, row, q, qd, F, I, S, W, tau, REC):
         x_max[kk] = xm
         law_f[kk] = f
 
+
+@njit(cache=True)
+def _joint_torques(q, qd, tau, F, I, S, W):
+    """tau of the joints' own controllers: the laws' loads on their joints, the neck's damping (more beyond its
+    range of motion), the limbs' springs, the recliner (elastic, perfectly plastic, elastic unloading) and the
+    slides' damping."""
+    isc, sc, ss = blk(I, I, B_ISCAL), blk(F, I, B_SCAL), blk(S, I, B_SSCAL)
+    n, j_rec, n_laws = isc[IS_N], isc[IS_J_REC], isc[IS_N_LAWS]
+    law_out, law_f = blk(I, I, B_LAW_OUT), blk(W, I, B_LAW_F)
     for j in range(n):
         tau[j] = 0.0
     # neck joints: rotational springs with stops
@@ -406,15 +310,18 @@ def step(i, k, a, h, event, record, prev_row, row, q, qd, F, I, S, W, tau, REC):
     for kk in range(slide_j.size):
         j = slide_j[kk]
         tau[j] -= slide_c[kk] * qd[j]
-    if record:
-        _put(REC, row, I[2 * B_R_TAU], tau)
-    relax = sc[SC_RELAX]
-    if k < 0 and relax > 0.0:  # dynamic relaxation while settling: a mass-proportional drag field
-        for j in range(n):
-            add_point_force(tau, j, cgx[j], cgz[j], -relax * mass[j] * vgx[j], -relax * mass[j] * vgz[j],
-                            -relax * iyy[j] * w[j], 1.0, F, I, W)
 
-    # contacts: normal law with damping, stick-slip friction
+
+@njit(cache=True)
+def _contact_forces(h, F, I, S, W):
+    """Every pair's force (its normal law with damping faded in over `ramp`, stick-slip friction), into W; the
+    tangential springs' stretch into S. Returns E_PENETRATION when a pair has passed through its surface (the
+    deepest: details in S), else OK."""
+    m, n_laws = blk(I, I, B_ISCAL)[IS_M], blk(I, I, B_ISCAL)[IS_N_LAWS]
+    ss = blk(S, I, B_SSCAL)
+    ox, oz, w = blk(W, I, B_OX), blk(W, I, B_OZ), blk(W, I, B_W)
+    vx, vz = blk(W, I, B_VX), blk(W, I, B_VZ)
+    delta, law_f = blk(W, I, B_DELTA), blk(W, I, B_LAW_F)
     occ, seat = blk(I, I, B_P_OCC), blk(I, I, B_P_SEAT)
     on_seat = blk(F, I, B_P_ON_SEAT)
     px, pz, active = blk(W, I, B_PX), blk(W, I, B_PZ), blk(W, I, B_ACTIVE)
@@ -465,7 +372,59 @@ def step(i, k, a, h, event, record, prev_row, row, q, qd, F, I, S, W, tau, REC):
         ss[SS_ERR_A] = delta[worst_j]
         ss[SS_ERR_B] = dmax[worst_j]
         return E_PENETRATION
-    for j in range(m):
+    return OK
+
+
+@njit(cache=True)
+def _first_contact(k, F, I, S, W):
+    """The time of the head's first contact with the headrest, once the pulse has started."""
+    ss, m = blk(S, I, B_SSCAL), blk(I, I, B_ISCAL)[IS_M]
+    if k >= 0 and ss[SS_FIRST_CONTACT] < 0.0:
+        is_hr, fna = blk(F, I, B_P_HEADREST), blk(W, I, B_FN)
+        for j in range(m):
+            if is_hr[j] > 0.5 and fna[j] > 0.0:
+                ss[SS_FIRST_CONTACT] = k * blk(F, I, B_SCAL)[SC_DT]
+                break
+
+
+@njit(cache=True)
+def step(i, k, a, h, event, record, prev_row, row, q, qd, F, I, S, W, tau, REC):
+    """The controllers of one step: joint torques `tau` of the state (q, qd) at step i (pulse step k, sled
+    acceleration a, step h). `event` 1: the pulse starts here (the works restart after this step's update);
+    `record`: write sample `row` (its start state and loads); `prev_row` >= 0: close that sample with this
+    step's velocities. Returns a status code (OK or the instability found; details in S)."""
+    isc = blk(I, I, B_ISCAL)
+    sc = blk(F, I, B_SCAL)
+    ss = blk(S, I, B_SSCAL)
+    n, m = isc[IS_N], isc[IS_M]
+    mass, iyy = blk(F, I, B_MASS), blk(F, I, B_IYY)
+    kinematics(q, qd, F, I, W)
+    cgx, cgz, vgx, vgz = blk(W, I, B_CGX), blk(W, I, B_CGZ), blk(W, I, B_VGX), blk(W, I, B_VGZ)
+    Mx = 0.0
+    for j in range(n):
+        Mx += mass[j] * cgx[j]
+    qsum = 0.0
+    for j in range(n):
+        qsum += qd[j]
+    if not (math.isfinite(Mx) and math.isfinite(qsum)):
+        return E_NAN
+    _works(q, Mx, event, prev_row, F, I, S, W, REC)
+    contact_geometry(F, I, W)  # then every law of the step, then the joints' own controllers
+    _laws(q, F, I, S, W)
+    _joint_torques(q, qd, tau, F, I, S, W)
+    if record:
+        _put(REC, row, I[2 * B_R_TAU], tau)
+    relax = sc[SC_RELAX]
+    if k < 0 and relax > 0.0:  # dynamic relaxation while settling: a mass-proportional drag field
+        w = blk(W, I, B_W)
+        for j in range(n):
+            add_point_force(tau, j, cgx[j], cgz[j], -relax * mass[j] * vgx[j], -relax * mass[j] * vgz[j],
+                            -relax * iyy[j] * w[j], 1.0, F, I, W)
+    if _contact_forces(h, F, I, S, W) != OK:
+        return E_PENETRATION
+    occ, seat, on_seat = blk(I, I, B_P_OCC), blk(I, I, B_P_SEAT), blk(F, I, B_P_ON_SEAT)
+    px, pz, fxa, fza = blk(W, I, B_PX), blk(W, I, B_PZ), blk(W, I, B_FX), blk(W, I, B_FZ)
+    for j in range(m):  # J^T F of every contact force, on the occupant and, opposite, on the seat
         add_point_force(tau, occ[j], px[j], pz[j], fxa[j], fza[j], 0.0, 1.0, F, I, W)
         if on_seat[j] > 0.5:
             add_point_force(tau, seat[j], px[j], pz[j], fxa[j], fza[j], 0.0, -1.0, F, I, W)
@@ -474,18 +433,14 @@ def step(i, k, a, h, event, record, prev_row, row, q, qd, F, I, S, W, tau, REC):
         tsum += tau[j]
     if not math.isfinite(tsum):
         return E_TAU
-    if k >= 0 and ss[SS_FIRST_CONTACT] < 0.0:
-        is_hr = blk(F, I, B_P_HEADREST)
-        for j in range(m):
-            if is_hr[j] > 0.5 and fna[j] > 0.0:
-                ss[SS_FIRST_CONTACT] = k * sc[SC_DT]
-                break
+    _first_contact(k, F, I, S, W)
 
     status = OK
     if i % isc[IS_ENERGY_EVERY] == 0:  # the energy account and its guards
         status = _energy(q, F, I, S, W)
     if record:
         _record(row, k, a, q, F, I, S, W, REC)
+    q_prev, tau_prev = blk(S, I, B_Q_PREV), blk(S, I, B_TAU_PREV)
     for j in range(n):
         q_prev[j] = q[j]
         tau_prev[j] = tau[j]

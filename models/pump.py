@@ -13,22 +13,23 @@ import time
 import numpy as np
 
 from . import kernel as kn
+from . import layout as lay
 from .errors import InstabilityError
 
 
 def _error(scene, code, k, h, S, I):
-    ss = kn.view(S, I, "sscal")
-    g = {name: ss[kn.SS.index(name)] for name in kn.SS}
+    ss = lay.view(S, I, "sscal")
+    g = {name: ss[lay.SS.index(name)] for name in lay.SS}
     t = f"t = {k * h:.4f} s"
-    if code == kn.E_NAN:
+    if code == lay.E_NAN:
         return InstabilityError(f"simulation unstable at {t}: non-finite state (NaN)")
-    if code == kn.E_TAU:
+    if code == lay.E_TAU:
         return InstabilityError(f"simulation unstable at {t}: non-finite joint load")
-    if code == kn.E_PENETRATION:
+    if code == lay.E_PENETRATION:
         name = scene.pairs.names[int(g["err_i"])]
         return InstabilityError(f"penetration through a surface at {t}: {name} ({g['err_a'] * 1000:.0f} mm > "
                                 f"delta_max {g['err_b'] * 1000:.0f} mm)")
-    if code == kn.E_CREATED:
+    if code == lay.E_CREATED:
         return InstabilityError(f"runaway energy at {t}: the controllers created {-g['en_d']:.1f} J (pulse work "
                                 f"{g['wp']:.1f} J)")
     return InstabilityError(f"runaway energy at {t}: the integration gained {g['en_b']:.1f} J (pulse work "
@@ -75,7 +76,7 @@ def run(scene, settled=None, settle_only=False, step=None):
         raised = np.flatnonzero(scene.settle_iyy != T.iyy)
 
         def inertia(values):  # settling inertias (Scene._settle_inertia) in the engine and the controllers
-            kn.view(F, I, "iyy")[:] = values
+            lay.view(F, I, "iyy")[:] = values
             for j in raised:
                 v = max(float(values[j]), 1e-9)
                 pb.changeDynamics(body, int(j), localInertiaDiagonal=[v, v, v], physicsClientId=cid)
@@ -108,7 +109,7 @@ def run(scene, settled=None, settle_only=False, step=None):
         if settled is None:
             inertia(T.iyy)  # the true inertias for the pulse
         back, face = scene.place_headrest(fr, F)
-        ref = dict(theta=fr[0].copy(), q=q.copy(), qp=float(kn.view(S, I, "sscal")[kn.SS.index("qp")]),
+        ref = dict(theta=fr[0].copy(), q=q.copy(), qp=float(lay.view(S, I, "sscal")[lay.SS.index("qp")]),
                    head_back=back, headrest_face=face)
         pb.setPhysicsEngineParameter(fixedTimeStep=scene.dt, physicsClientId=cid)
         # the pulse; one step past the end closes the last sample. Its first step uses the state just read.

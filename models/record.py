@@ -13,7 +13,7 @@ import numpy as np
 import pandas as pd
 
 from . import filters
-from . import kernel as kn
+from . import layout as lay
 
 
 @dataclass
@@ -63,7 +63,7 @@ def recliner_budget(scene, R, m_rec) -> dict:
 def channels(scene, REC, ref) -> pd.DataFrame:
     occ, dt, g, no, I = scene.occ, scene.dt, scene.g, scene.no, scene.I
     to = occ.tree
-    R = {name: kn.rview(REC, I, name) for name in kn.R_BLOCKS}
+    R = {name: lay.rview(REC, I, name) for name in lay.R_BLOCKS}
     i_head, i_ut = to.index("head"), to.index("upper_torso")
     i_t1 = occ.i_lower_body  # the body below the lower neck section (RID: T1)
     qp, m_rec, a, dv = (R["r_x"][:, j] for j in range(4))
@@ -114,7 +114,7 @@ def channels(scene, REC, ref) -> pd.DataFrame:
         "recliner_elastic": -deg((qs[:, 0] - qp) - (q0[no] - qp0)),
         "recliner_moment": -m_rec,  # resisting a rearward (negative) rotation: positive
         **budget,
-        **{key: R["r_en"][:, j] for j, key in enumerate(kn.EN_KEYS)},
+        **{key: R["r_en"][:, j] for j, key in enumerate(lay.EN_KEYS)},
         "occ_vx": (R["r_vgx0"][:, :no] @ m) / scene._m_occ,
         "seat_fx": fx.sum(axis=1),
     }
@@ -126,10 +126,10 @@ def finish(scene, REC, S, ref):
 
     df = channels(scene, REC, ref)
     filters.apply(df, scene.sample_rate, scene.cfg.filters)  # raw channels kept; <channel>_cfc<N> by class
-    fc = float(kn.view(S, scene.I, "sscal")[kn.SS.index("first_contact")])
+    fc = float(lay.view(S, scene.I, "sscal")[lay.SS.index("first_contact")])
     scene.first_contact = fc if fc >= 0 else None
     ind = compute(df, first_contact=scene.first_contact)
     settled = dict(head_back=np.asarray(ref["head_back"]).tolist(), headrest_face=np.asarray(ref["headrest_face"]).tolist())
-    q = kn.rview(REC, scene.I, "r_q")
+    q = lay.rview(REC, scene.I, "r_q")
     return Result(channels=df, indicators=ind, q_occ=q[:, :scene.no].copy(), q_seat=q[:, scene.no:].copy(),
                   settled=settled, scene=scene)

@@ -18,7 +18,7 @@ import numpy as np
 
 from . import contact as ct
 from . import headrest as hr
-from . import kernel as kn
+from . import layout as lay
 from . import neck as neckmod
 from . import occupant as occmod
 from . import pulse as pulsemod
@@ -142,7 +142,7 @@ class Scene:
     def _pack(self):
         T, p, occ, cfg = self.tree, self.pairs, self.occ, self.cfg
         n, m = T.n, p.m
-        L = kn.Layout()
+        L = lay.Layout()
         for name, v in (("mass", T.mass), ("iyy", T.iyy), ("off_x", T.off_x), ("off_z", T.off_z),
                         ("axis_x", T.axis_x), ("axis_z", T.axis_z), ("com_x", T.com[:, 0]), ("com_z", T.com[:, 1]),
                         ("is_rev", T.is_rev), ("parent", T.parent)):
@@ -177,29 +177,29 @@ class Scene:
         self._set_surfaces(L)
         L.add("p_enabled", (~self.i_headrest).astype(float))  # the headrest takes part once it is placed
         s = cfg.solver
-        sc = np.zeros(len(kn.SC))
+        sc = np.zeros(len(lay.SC))
         for k, v in (("rec_k", self.seat.recliner_k), ("rec_m", self.seat.recliner_m),
                      ("rec_c", self.seat.recliner_c), ("n_damp", float(cfg.neck.damping)),
                      ("n_stop_damp", float(cfg.neck.stop_damping)), ("relax", float(s.settle_damping)),
                      ("g", self.g), ("e_tol", float(s.energy_tolerance)), ("settle_dt", self.settle_dt),
                      ("dt", self.dt)):
-            sc[kn.SC.index(k)] = v
+            sc[lay.SC.index(k)] = v
         L.add("scal", sc)
         L.add("pulse_a", self.pulse_a)
-        isc = np.zeros(len(kn.IS), np.int64)
+        isc = np.zeros(len(lay.IS), np.int64)
         for k, v in (("n", n), ("m", m), ("no", self.no), ("j_rec", self.j_rec), ("n_laws", b.n),
                      ("every", self.every), ("energy_every", self.energy_every), ("n_pulse", self.n_pulse),
                      ("i_hr0", self.i_hr0), ("n_settle", self.n_settle)):
-            isc[kn.IS.index(k)] = v
+            isc[lay.IS.index(k)] = v
         L.add("iscal", isc)
-        ss = np.zeros(len(kn.SS))
-        ss[kn.SS.index("first_contact")] = -1.0
+        ss = np.zeros(len(lay.SS))
+        ss[lay.SS.index("first_contact")] = -1.0
         L.add("sscal", ss)
         for name, size in (("q_prev", n), ("tau_prev", n), ("u_t", m), ("x_max", b.n)):
             L.add(name, np.zeros(size))
-        for name in kn.W_BLOCKS:
-            L.add(name, np.zeros(b.n if name.startswith("law") else (m if name in kn.W_PAIR else n)))
-        cols = {name: (m if name in ("r_fx", "r_fz", "r_fn", "r_px", "r_pz") else n) for name in kn.R_BLOCKS}
+        for name in lay.W_BLOCKS:
+            L.add(name, np.zeros(b.n if name.startswith("law") else (m if name in lay.W_PAIR else n)))
+        cols = {name: (m if name in ("r_fx", "r_fz", "r_fn", "r_px", "r_pz") else n) for name in lay.R_BLOCKS}
         cols.update(r_x=4, r_en=6, r_hr=2)
         self.n_rows = len(range(0, self.n_pulse + 1, self.every))
         self.F, self.I, self.S, self.W, rec = L.build(self.n_rows, cols)
@@ -215,7 +215,7 @@ class Scene:
             if L is not None:
                 L.add(name, v)
             else:
-                kn.view(F, self.I, name)[:] = v
+                lay.view(F, self.I, name)[:] = v
 
     # ------------------------------------------------------------------ run
     def run(self, settled: dict | None = None, step=None) -> Result:
@@ -357,5 +357,5 @@ class Scene:
         self.set_headrest_face(a, t, n)
         j = self.i_headrest
         self._set_surfaces(F=F)
-        kn.view(F, self.I, "p_enabled")[j] = 1.0
+        lay.view(F, self.I, "p_enabled")[j] = 1.0
         return back, f0

@@ -55,3 +55,21 @@ def test_whole_run_indicators_match_the_numpy_step():
     b = s.run(step=ReferenceStep(s)).indicators
     for key in ("head_angle", "my_inf", "fx_inf", "my_sup", "fx_sup", "nic", "headrest_contact_time"):
         assert a[key] == pytest.approx(b[key], rel=1e-9, abs=1e-12), key
+
+
+def test_the_kernel_refuses_a_layout_it_was_not_compiled_for():
+    """numba's disk cache follows the kernel's own file: a changed models/layout.py must come with a change of the
+    kernel (its LAYOUT_DIGEST), or the cached kernel would run with the old block indices."""
+    import subprocess
+    import sys
+
+    from conftest import ROOT
+
+    code = ("import models.layout as L; L.SS = L.SS + ('extra',)\n"
+            "try:\n    import models.kernel\nexcept ImportError as e:\n    print(e)")
+    p = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=300)
+    assert "models/layout.py changed" in p.stdout and "LAYOUT_DIGEST" in p.stdout, p.stdout + p.stderr
+    from models import layout
+
+    assert kn.LAYOUT_DIGEST == layout.digest()
+    assert [layout.SS_QP, layout.B_MASS, layout.B_R_HR] == [0, 0, len(layout.ALL) - 1]
