@@ -1,6 +1,7 @@
 # Variance analysis of the 2^4 design matrix: `python -m pipeline.anova matrix=PATH output_dir=DIR`.
 # Relative paths are relative to the current working directory (hydra.job.chdir is false).
 defaults:
+  - anova_schema                 # its keys' types (pipeline/frame/configs.py); the values are here
   - override hydra/output: stage   # Hydra's record under outputs/.hydra-runs/anova/ (conf/hydra/output/stage.yaml)
   - override hydra/help: anova
   - _self_

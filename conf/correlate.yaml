@@ -2,6 +2,7 @@
 # the model's, the model run with the test's own pulse and the seat's configuration, every mapped channel rated by
 # ISO/TS 18571 (objective_rating_metrics). Relative paths are relative to the current working directory.
 defaults:
+  - correlate_schema                 # its keys' types (pipeline/frame/configs.py); the values are here
   - override hydra/output: stage   # Hydra's record under outputs/.hydra-runs/correlate/
   - override hydra/help: correlate
   - _self_

@@ -1,5 +1,6 @@
 # The study report: one self-contained HTML file and a PDF, from the outputs of the other stages.
 defaults:
+  - report_schema                 # its keys' types (pipeline/frame/configs.py); the values are here
   - override hydra/output: stage   # Hydra's record under outputs/.hydra-runs/report/ (conf/hydra/output/stage.yaml)
   - override hydra/help: report
   - _self_

@@ -1,5 +1,6 @@
 # Seatback component tests and sled validation (the study's second phase), for both seatback models.
 defaults:
+  - validate_sled_schema                 # its keys' types (pipeline/frame/configs.py); the values are here
   - override hydra/output: stage   # Hydra's record under outputs/.hydra-runs/validate_sled/ (conf/hydra/output/stage.yaml)
   - override hydra/help: validate_sled
   - _self_

@@ -430,10 +430,12 @@ def _check_values(key: str, value, rule) -> str | None:
     return rule.check(key, value)
 
 
-def check_node(cls, node, key: str = "") -> str | None:
+def check_node(cls, node, key: str = "", rules: dict | None = None) -> str | None:
     """The first key of `node` (a config of dataclass `cls`, at `key`) and its nested configs whose value breaks
-    its rule in RULES: its one-line message, or None."""
-    for names, rule in RULES.get(cls, {}).items():
+    its rule in `rules` (default RULES, the sled config's; a stage config's: pipeline/frame/configs.py): its
+    one-line message, or None."""
+    rules = RULES if rules is None else rules
+    for names, rule in rules.get(cls, {}).items():
         if isinstance(names, tuple):
             msg = rule.check(key, tuple(_get(node, n) for n in names))
         else:
@@ -449,20 +451,22 @@ def check_node(cls, node, key: str = "") -> str | None:
                  ((f"[{i}]", v) for i, v in enumerate(value)) if how == "list" else [("", value)])
         for k, v in items:
             child = at + (f".{k}" if how == "dict" else k)
-            if (msg := check_node(sub, v, child)):
+            if (msg := check_node(sub, v, child, rules)):
                 return msg
     return None
 
 
-def unruled(cls=Config, key: str = "") -> list[str]:
-    """The numeric keys (a number, or a list or table of numbers) that have no rule in RULES: none."""
-    ruled = {n for names in RULES.get(cls, {}) for n in ((names,) if isinstance(names, str) else names)}
+def unruled(cls=Config, key: str = "", rules: dict | None = None) -> list[str]:
+    """The numeric keys (a number, or a list or table of numbers) that have no rule in `rules` (default RULES):
+    none."""
+    rules = RULES if rules is None else rules
+    ruled = {n for names in rules.get(cls, {}) for n in ((names,) if isinstance(names, str) else names)}
     out = []
     for f in fields(cls):
         tp, at = _hints(cls)[f.name], f"{key}.{f.name}" if key else f.name
         sub, _ = _nested(tp)
         if sub is not None:
-            out += unruled(sub, at)
+            out += unruled(sub, at, rules)
         elif f.name not in ruled and re.search(r"\b(float|int)\b", str(tp)):
             out.append(at)
     return out

@@ -42,6 +42,7 @@ def check(cfg, ctx) -> None:
     """The precheck: the test set reads and maps (every refusal of pipeline.study.correlation), its pulse passes
     the pulse file checks, and the model's run of it composes and validates (with a pulse file of the test's
     pulse in a temporary folder: nothing is written)."""
+    from pipeline.frame import configs
     from pipeline.frame.checks import check_overrides, check_sim
     from pipeline.study import correlation as corr
 
@@ -49,11 +50,7 @@ def check(cfg, ctx) -> None:
         raise Refusal("test: empty; give test=PATH, an ISO-MME test set (a folder with its .mme, or a .zip "
                       "archive of one)")
     check_overrides("extra", cfg.extra, ctx)
-    for k in ("unclassed_cfc",):
-        if cfg[k] not in (60, 180, 600, 1000):
-            raise Refusal(f"{k} = {cfg[k]}: accepted: 60, 180, 600, 1000 (the SAE J211 classes)")
-    if not 0 < float(cfg.end_fraction) < 1:
-        raise Refusal(f"end_fraction = {cfg.end_fraction}: accepted: a fraction in (0, 1)")
+    configs.check("correlate", cfg)  # unclassed_cfc, end_fraction, time_zero (pipeline/frame/configs.py)
     test = _load(cfg, ctx)
     with tempfile.TemporaryDirectory() as tmp:
         ov = corr.run_overrides(test, corr.pulse_csv(test.pulse, tmp), cfg.extra)

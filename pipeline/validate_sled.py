@@ -135,21 +135,17 @@ def sled(results, severity, path) -> list:
 
 
 def check(vc, ctx) -> None:
-    """The precheck: the models are seatback options, the severities positive numbers, the fixed overrides
-    compose, and every sled run the stage makes composes and validates (with the pulse's warnings)."""
+    """The precheck: the models are seatback options, the severities and rig settings in their ranges (the
+    stage config's rules, pipeline/frame/configs.py), the fixed overrides compose, and every sled run the stage
+    makes composes and validates (with the pulse's warnings)."""
+    from pipeline.frame import configs
     from pipeline.frame.checks import check_list, check_n_jobs, check_options, check_overrides
-    from pipeline.frame.messages import Refusal
 
     check_options("models", vc.models, ctx, "seatback")
-    for i, v in enumerate(check_list("severities_kmh", vc.severities_kmh, "velocity changes in km/h")):
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not 0 < v <= 100:
-            raise Refusal(f"severities_kmh[{i}] = {v}: a velocity change in km/h is expected, in (0, 100]")
+    check_list("severities_kmh", vc.severities_kmh, "velocity changes in km/h")
+    configs.check("validate_sled", vc)
     fixed = check_overrides("fixed", vc.fixed, ctx)
     check_n_jobs(vc.n_jobs)
-    for k in ("max_load", "speed", "dt"):
-        x = vc.rigs[k]
-        if isinstance(x, bool) or not isinstance(x, (int, float)) or not x > 0:
-            raise Refusal(f"rigs.{k} = {x}: a positive number is expected")
     for m in vc.models:
         for v in vc.severities_kmh:
             where = f"models {m}, {v:g} km/h, fixed: "

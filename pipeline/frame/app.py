@@ -11,6 +11,7 @@ import functools
 import shutil
 import sys
 
+import pipeline.frame.configs  # noqa: F401  (registers the stage configs' schemas before any composition)
 from pipeline.frame.messages import Refusal
 from pipeline.frame.precheck import CONF, _compose_once, precheck
 
