@@ -1,5 +1,6 @@
 # Neck validation stage (python -m pipeline.validate_neck): the rigs of models/neck_rigs.py for every variant.
 defaults:
+  - validate_neck_schema         # its keys' types (pipeline/frame/configs.py); the values are here
   - override hydra/output: stage   # Hydra's record under outputs/.hydra-runs/validate_neck/ (conf/hydra/output/stage.yaml)
   - override hydra/help: validate_neck
   - _self_

@@ -339,7 +339,7 @@ def certification(rig: NeckRig, hc, **kw) -> dict:
         mom, t_mom = peak(df, "my_oc", sign)
         mom *= sign
         meas = {"rotation_deg": rot, "rotation_time_s": t_rot, "moment_Nm": mom, "moment_time_s": t_mom}
-        if "zero_time_s" in cc:
+        if cc.get("zero_time_s") is not None:  # a corridor of the return to zero (the extension test's)
             meas["zero_time_s"] = return_to_zero(df, "my_oc", sign)
         checks = {}
         for k, v in meas.items():

@@ -478,20 +478,15 @@ def _clean(o):
 
 def check(vc, ctx) -> None:
     """The precheck: the variants and the mini-sled's necks are options of the neck group, its headrests of the
-    headrest group, every variant composes and validates at the rigs' step, the switches are booleans."""
+    headrest group, the numbers in their ranges, every variant composes and validates at the rigs' step."""
+    from pipeline.frame import configs
     from pipeline.frame.checks import check_list, check_n_jobs, check_options, check_overrides
     from pipeline.frame.messages import Refusal
 
     variants = check_options("variants", vc.variants, ctx, "neck")
-    for k in ("calibrate", "tune_hybrid3"):
-        if not isinstance(vc.get(k, False), bool):
-            raise Refusal(f"{k} = {vc.get(k)}: accepted: true, false")
+    configs.check("validate_neck", vc)  # every number in its range (pipeline/frame/configs.py); the switches typed
     if vc.get("hybrid3_start") is not None and len(check_list("hybrid3_start", vc.hybrid3_start, "numbers")) != 6:
         raise Refusal(f"hybrid3_start = {list(vc.hybrid3_start)}: needs 6 numbers ({', '.join(nr.H3_PARAMS)}) or null")
-    for k in ("dt", "settle_time"):
-        x = vc.rig[k]
-        if not isinstance(x, (int, float)) or isinstance(x, bool) or not (x > 0 or (k == "settle_time" and x == 0)):
-            raise Refusal(f"rig.{k} = {x}: a positive number of seconds is expected")
     for v in variants:
         check_sim(ctx.compose("config", [f"neck={v}", f"solver.dt={float(vc.rig.dt)}"], where=f"variants: {v}: "),
                   where=f"variants: {v}: ")

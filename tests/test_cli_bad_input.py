@@ -107,7 +107,8 @@ CASES = [  # (id, app, arguments, what the one line must name)
     ("unknown mini-sled neck", "validate_neck", ["minisled.necks=[rid4]"], "minisled.necks"),
     ("mini-sled seat out of range", "validate_neck", ["minisled.alternatives.rigid_seat=['seatback.recliner_stiffness=-1']"],
      "minisled.alternatives.rigid_seat"),
-    ("switch that is not a boolean", "validate_neck", ["calibrate=yes"], "calibrate"),
+    # a typed switch (pipeline/frame/configs.py) takes what OmegaConf reads as a boolean (true, yes, on, 1)
+    ("switch that is not a boolean", "validate_neck", ["calibrate=maybe"], "calibrate = maybe: must be true or false"),
     ("rig step of zero", "validate_neck", ["rig.dt=0"], "rig.dt"),
     ("unwritable output_dir", "validate_neck", ["output_dir=/proc/neck"], "output_dir"),
     # --- validate_sled

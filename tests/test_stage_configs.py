@@ -34,6 +34,20 @@ def test_the_yaml_names_its_schema_and_holds_its_values(name):
     configs.check(name, cfg)  # the shipped values keep their rules
 
 
+def _keys(d, at=""):
+    return {f"{at}{k}" for k in d} | {x for k, v in d.items() if isinstance(v, dict) for x in _keys(v, f"{at}{k}.")}
+
+
+@pytest.mark.parametrize("name", sorted(configs.SCHEMAS))
+def test_the_schema_adds_only_unset_options(name):
+    """A key the YAML does not give comes in as None (an unset option), which the stage reads as absent."""
+    text = yaml.safe_load((ROOT / "conf" / f"{name}.yaml").read_text())
+    text.pop("defaults")
+    cfg = OmegaConf.to_container(_compose(name))
+    added = _keys(cfg) - _keys(text)
+    assert _keys(text) <= _keys(cfg) and all(OmegaConf.select(OmegaConf.create(cfg), k) is None for k in added)
+
+
 @pytest.mark.parametrize("name", sorted(configs.SCHEMAS))
 def test_every_number_has_its_rule(name):
     assert unruled(configs.SCHEMAS[name], rules=configs.RULES) == []
