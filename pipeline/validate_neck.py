@@ -39,6 +39,7 @@ from pipeline.frame.output import atomic_output
 
 ROOT = Path(__file__).resolve().parents[1]
 BIOFIDELIC_YAML = ROOT / "conf" / "neck" / "biofidelic.yaml"
+BIOFIDELIC_LABEL = "biofidelic neck (RID-based, calibrated)"  # the reader's name of the file this stage writes
 
 
 def compose_variant(variant: str, dt: float = 5.0e-5):
@@ -84,6 +85,7 @@ def biofidelic_yaml(neck_cfg, x, J, J0, parts, vc) -> str:
     calib = {"c_scale": round(float(x[0]), 4), "h_scale": round(float(x[1]), 4),
              "rom_ext_deg": round(float(x[2]), 3), "objective": round(float(J), 5),
              "objective_start": round(float(J0), 5)}
+    c["label"] = BIOFIDELIC_LABEL  # not the RID3 start's
     c["provenance"] = ("RID3 geometry; laws from the RID3 laws calibrated to the (approximate) Mertz corridor "
                        "and the Tarriere volunteers (models.neck_rigs.calibrate)")
     c["joints"] = [{"name": j, "body": b, "law": nr.neckmod.law_of(j),

@@ -87,3 +87,15 @@ def test_hybrid3_yaml_writer_round_trips_the_recorded_tuning():
     other = hybrid3_yaml(text, [2 * x[0], *x[1:]], 1.0, 2.0)
     assert yaml.safe_load(other)["laws"]["column"]["extension"]["moment_Nm"][1] > \
         1.9 * a["laws"]["column"]["extension"]["moment_Nm"][1]
+
+
+def test_the_calibrated_neck_keeps_its_own_label():
+    """The calibration writes conf/neck/biofidelic.yaml from the RID3 start: with the biofidelic neck's label,
+    not RID3's (which the written file carried before)."""
+    import yaml
+
+    from conftest import make_cfg
+    from pipeline.validate_neck import BIOFIDELIC_LABEL, BIOFIDELIC_YAML, biofidelic_yaml
+
+    text = biofidelic_yaml(make_cfg("neck=rid3").neck, [1.0, 1.0, 10.0], 0.1, 0.2, {}, None)
+    assert yaml.safe_load(text)["label"] == BIOFIDELIC_LABEL == yaml.safe_load(BIOFIDELIC_YAML.read_text())["label"]
