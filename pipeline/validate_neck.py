@@ -359,7 +359,7 @@ def figures(out: Path, curves: dict, vc) -> None:
         ax_m.add_patch(plt.Rectangle((cc.moment_time_s[0], cc.moment_Nm[0]),
                                      cc.moment_time_s[1] - cc.moment_time_s[0],
                                      cc.moment_Nm[1] - cc.moment_Nm[0], color="0.8", label="corridor"))
-        if "zero_time_s" in cc:
+        if cc.get("zero_time_s") is not None:
             ax_m.plot(cc.zero_time_s, [0, 0], color="0.4", lw=4, label="back to zero")
         for v, cv in curves.items():
             df = cv[f"pendulum_{mode}"]
