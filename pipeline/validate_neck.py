@@ -39,6 +39,7 @@ from pipeline.frame.output import atomic_output
 
 ROOT = Path(__file__).resolve().parents[1]
 BIOFIDELIC_YAML = ROOT / "conf" / "neck" / "biofidelic.yaml"
+BIOFIDELIC_LABEL = "biofidelic neck (RID-based, calibrated)"  # the reader's name of the file this stage writes
 
 
 def compose_variant(variant: str, dt: float = 5.0e-5):
@@ -84,6 +85,7 @@ def biofidelic_yaml(neck_cfg, x, J, J0, parts, vc) -> str:
     calib = {"c_scale": round(float(x[0]), 4), "h_scale": round(float(x[1]), 4),
              "rom_ext_deg": round(float(x[2]), 3), "objective": round(float(J), 5),
              "objective_start": round(float(J0), 5)}
+    c["label"] = BIOFIDELIC_LABEL  # not the RID3 start's
     c["provenance"] = ("RID3 geometry; laws from the RID3 laws calibrated to the (approximate) Mertz corridor "
                        "and the Tarriere volunteers (models.neck_rigs.calibrate)")
     c["joints"] = [{"name": j, "body": b, "law": nr.neckmod.law_of(j),
@@ -398,7 +400,7 @@ def figures(out: Path, curves: dict, vc) -> None:
             ax_m.add_patch(plt.Rectangle((cc.moment_time_s[0] * 1e3, cc.moment_Nm[0]),
                                          (cc.moment_time_s[1] - cc.moment_time_s[0]) * 1e3,
                                          cc.moment_Nm[1] - cc.moment_Nm[0], color="0.8", label="corridor"))
-            if "zero_time_s" in cc:
+            if cc.get("zero_time_s") is not None:
                 ax_m.plot(np.asarray(cc.zero_time_s) * 1e3, [0, 0], color="0.4", lw=4, label="back to zero")
             for v, cv in curves.items():
                 df = cv[f"pendulum_{mode}"]
@@ -524,20 +526,15 @@ def _clean(o):
 
 def check(vc, ctx) -> None:
     """The precheck: the variants and the mini-sled's necks are options of the neck group, its headrests of the
-    headrest group, every variant composes and validates at the rigs' step, the switches are booleans."""
+    headrest group, the numbers in their ranges, every variant composes and validates at the rigs' step."""
+    from pipeline.frame import configs
     from pipeline.frame.checks import check_list, check_n_jobs, check_options, check_overrides
     from pipeline.frame.messages import Refusal
 
     variants = check_options("variants", vc.variants, ctx, "neck")
-    for k in ("calibrate", "tune_hybrid3"):
-        if not isinstance(vc.get(k, False), bool):
-            raise Refusal(f"{k} = {vc.get(k)}: accepted: true, false")
+    configs.check("validate_neck", vc)  # every number in its range (pipeline/frame/configs.py); the switches typed
     if vc.get("hybrid3_start") is not None and len(check_list("hybrid3_start", vc.hybrid3_start, "numbers")) != 6:
         raise Refusal(f"hybrid3_start = {list(vc.hybrid3_start)}: needs 6 numbers ({', '.join(nr.H3_PARAMS)}) or null")
-    for k in ("dt", "settle_time"):
-        x = vc.rig[k]
-        if not isinstance(x, (int, float)) or isinstance(x, bool) or not (x > 0 or (k == "settle_time" and x == 0)):
-            raise Refusal(f"rig.{k} = {x}: a positive number of seconds is expected")
     for v in variants:
         check_sim(ctx.compose("config", [f"neck={v}", f"solver.dt={float(vc.rig.dt)}"], where=f"variants: {v}: "),
                   where=f"variants: {v}: ")
