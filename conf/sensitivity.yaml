@@ -65,4 +65,11 @@ compare:             # optimise=true: the rating's criteria are not the study's 
                        # and at the end of its range farther from the optimum (one sled run each): the criteria
                        # that one parameter moves, the others held (a name that is not a parameter of the space
                        # is not swapped, as `hold`)
+  across:              # and, at each value of this parameter, the first optimum with each swapped parameter at the
+                       # optimum's value and at the far end (two sled runs a value): whether the swapped
+                       # parameter's effect on the indicators turns with this one (empty, or a name that is not
+                       # a parameter of the space: none). The matrix's headrest distances are 5 and 10 cm, the
+                       # optimum's at its bound, 0.5 cm
+    parameter: headrest_distance
+    values: [0.005, 0.02, 0.035, 0.05, 0.10]
 output_dir: outputs/sensitivity

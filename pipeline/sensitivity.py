@@ -88,6 +88,7 @@ def check(cfg, ctx) -> None:
     if not isinstance(cfg.optimise, bool):
         raise Refusal(f"optimise = {cfg.optimise}: accepted: true, false")
     _check_maps(cfg, params)
+    _check_across(cfg, params)
     if cfg.evaluator == "function":
         if not cfg.function:
             raise Refusal("function: empty; give the importable function of evaluator=function (module:name, e.g. "
@@ -187,6 +188,20 @@ def _check_maps(cfg, params) -> None:
             raise Refusal(f"maps.at.{k} = {v}: a value within parameters.{k}.bounds [{lo:g}, {hi:g}] is expected")
     if isinstance(cfg.maps.grid, bool) or not isinstance(cfg.maps.grid, int) or not 5 <= cfg.maps.grid <= 400:
         raise Refusal(f"maps.grid = {cfg.maps.grid}: accepted: a whole number of points per axis in [5, 400]")
+
+
+def _check_across(cfg, params) -> None:
+    """compare.across: values within its parameter's bounds. A name that is not a parameter of the space runs
+    nothing, as `hold` and `compare.swap` (one default for every space)."""
+    ac = (cfg.get("compare") or {}).get("across") or {}
+    a = ac.get("parameter")
+    if not a or a not in params:
+        return
+    lo, hi = list(params[a].bounds)
+    for i, v in enumerate(ac.get("values") or []):
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not lo <= v <= hi:
+            raise Refusal(f"compare.across.values[{i}] = {v}: a value within parameters.{a}.bounds [{lo:g}, {hi:g}] "
+                          "is expected")
 
 
 def _check_outputs(cfg) -> None:

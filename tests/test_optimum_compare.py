@@ -172,3 +172,87 @@ def test_the_limits_follow_the_pulse_and_the_recliner_s_state():
     b = " ".join(advice.limits(C(24.0, 80.0), ["reproduced", "reproduced", "unresolved", "reproduced"]))
     assert "One pulse: 15 km/h, a half-sine of 100 ms" in a and "One pulse: 24 km/h, a half-sine of 80 ms" in b
     assert "The recliner's mechanism is open" in b and "The recliner's mechanism is open" not in a
+
+
+def _space():
+    from types import SimpleNamespace
+
+    return SimpleNamespace(names=["headrest_distance", "upper_frame"], lo=np.array([0.005, 5000.0]),
+                           hi=np.array([0.12, 50000.0]), d=2)
+
+
+def test_the_across_runs_hold_the_optimum_and_move_the_two_parameters():
+    """compare.across: at each value of the other parameter, the optimum with the swapped one at its value and at
+    the far end of its range; nothing when the parameter is empty."""
+    from omegaconf import OmegaConf
+
+    cfg = OmegaConf.create({"compare": {"across": {"parameter": "headrest_distance", "values": [0.005, 0.05]}}})
+    runs = dict(gsa_compare._across(cfg, _space(), np.array([0.005, 47000.0]), ["upper_frame"]))
+    assert list(runs) == ["across:upper_frame:0.005:optimum", "across:upper_frame:0.005:end",
+                          "across:upper_frame:0.05:optimum", "across:upper_frame:0.05:end"]
+    assert runs["across:upper_frame:0.05:optimum"].tolist() == [0.05, 47000.0]
+    assert runs["across:upper_frame:0.05:end"].tolist() == [0.05, 5000.0]  # 47000 is nearer 50000: far end 5000
+    assert gsa_compare._across(OmegaConf.create({"compare": {"across": {"parameter": ""}}}), _space(),
+                               np.array([0.005, 47000.0]), ["upper_frame"]) == []
+
+
+def _across_rows(changes: dict) -> list:
+    """across runs (gsa_compare.compare's form): per distance, my_inf at the optimum's value and at the far end."""
+    rows = []
+    for v, d in changes.items():
+        rows += [{"run": f"across:upper_frame:{v:g}:optimum", "my_inf": 20.0 + d, "head_angle": 10.0 + d},
+                 {"run": f"across:upper_frame:{v:g}:end", "my_inf": 20.0, "head_angle": 10.0}]
+    return rows
+
+
+def test_the_across_summary_gives_the_change_and_leaves_out_a_failed_run():
+    means = {"my_inf": 20.0, "head_angle": 10.0}
+    rows = _across_rows({0.005: -3.0, 0.05: 4.0})
+    rows[-1]["my_inf"] = float("nan")  # the 5 cm far-end run failed
+    s = gsa_compare.across_summary(rows, means)
+    assert len(s) == 1 and s[0]["value"] == 0.005 and s[0]["change"] == {"my_inf": -3.0, "head_angle": -3.0}
+
+
+def test_the_report_says_where_the_upper_frame_s_effect_turns_with_the_headrest_distance():
+    """The sentence follows the across runs: the count of indicators lowered at each distance, and the two
+    distances between which the effect turns; another set of runs, another sentence."""
+    from pipeline.sections import optimum_compare
+
+    def said(changes):
+        ctx = _ctx({**RUN, "oc_fx_max": 82.5}, -3.0)
+        c = ctx.files["details.json"]["compare"]
+        c["across"] = gsa_compare.across_summary(_across_rows(changes), {"my_inf": 20.0, "head_angle": 10.0})
+        c["across_parameter"] = "headrest_distance"
+        ctx.files["details.json"]["bounds"]["headrest_distance"] = [0.005, 0.12, "m"]
+        return " ".join(optimum_compare.sentence(ctx, optimum_compare.facts(ctx), short=True))
+
+    a = said({0.005: -3.0, 0.02: -1.0, 0.035: 2.0, 0.05: 4.0})
+    assert "raising the upper frame stiffness from 50 N/cm to 470 N/cm lowers 2 of the 2 indicators with the " \
+        "head-to-headrest distance at 0.5 cm, 2 at 2 cm, 0 at 3.5 cm and 0 at 5 cm" in a
+    assert "its sign turns between 2 cm and 3.5 cm" in a and "the lever's sign turns with the head-to-headrest" in a
+    b = said({0.005: -3.0, 0.02: 1.0, 0.05: 4.0})
+    assert "turns between 0.5 cm and 2 cm" in b
+    c = said({0.005: -3.0, 0.05: -4.0})
+    assert "its sign holds over these values" in c and "depends on the rest of the seat" in c and "turns" not in c
+    assert len({a, b, c}) == 3
+
+
+def test_a_bad_across_is_refused_with_its_key_and_range():
+    """A value outside its parameter's bounds is refused in one line; a name the space does not have runs nothing
+    (as hold and swap: one default for every space)."""
+    from omegaconf import OmegaConf
+
+    from pipeline import sensitivity
+    from pipeline.frame.messages import Refusal
+
+    params = OmegaConf.create({"headrest_distance": {"bounds": [0.005, 0.12]}, "upper_frame": {"bounds": [5e3, 5e4]}})
+    for v in (0.5, "near", True):
+        with pytest.raises(Refusal, match=r"compare\.across\.values\[0\]") as e:
+            sensitivity._check_across(OmegaConf.create({"compare": {"across": {"parameter": "headrest_distance",
+                                                                               "values": [v]}}}), params)
+        assert "parameters.headrest_distance.bounds [0.005, 0.12]" in str(e.value) and "\n" not in str(e.value)
+    for a in ("", "d_x"):
+        sensitivity._check_across(OmegaConf.create({"compare": {"across": {"parameter": a, "values": [9.0]}}}),
+                                  params)
+    cfg = OmegaConf.create({"compare": {"across": {"parameter": "d_x", "values": [0.05]}}})
+    assert gsa_compare._across(cfg, _space(), np.array([0.005, 47000.0]), ["upper_frame"]) == []

@@ -59,7 +59,30 @@ def facts(ctx: Context) -> dict | None:
                       "lost": runs["optimum"]["rating_points"] - run["rating_points"],
                       "driver_row": crit.get(s["driver"]), "over": over.to_dict(orient="records"),
                       "mu_negative": int((mu["value"] < 0).sum()), "mu_count": len(mu)})
-    return {"runs": runs, "bounds": m["bounds"], "swaps": swaps, "means": c["indicator_means"]}
+    return {"runs": runs, "bounds": m["bounds"], "swaps": swaps, "means": c["indicator_means"],
+            "across": c.get("across") or [], "across_parameter": c.get("across_parameter")}
+
+
+def across_words(f: dict, s: dict) -> tuple[str, bool] | None:
+    """How the swapped parameter's effect on the study's indicators (from the far end of its range to the
+    optimum's value, the rest of the optimum held) changes with the across parameter's value, in words, and
+    whether it turns there; None without those runs."""
+    p = s["parameter"]
+    rows = sorted((r for r in f["across"] if r["parameter"] == p), key=lambda r: r["value"])
+    a = f.get("across_parameter")
+    if len(rows) < 2 or not a or a not in f["bounds"]:
+        return None
+    ua, up = f["bounds"][a][2], f["bounds"][p][2]
+    counts = [(r["value"], sum(int(v < 0) for v in r["change"].values()), len(r["change"])) for r in rows]
+    parts = [f"{n} at {shown(v, ua)}" for v, n, _ in counts]
+    parts[0] = f"{counts[0][1]} of the {counts[0][2]} indicators with the {glossary.parameter(a)} at " \
+        f"{shown(counts[0][0], ua)}"
+    turn = next(((counts[k][0], counts[k + 1][0]) for k in range(len(counts) - 1)
+                 if (counts[k][1] > counts[k][2] / 2) != (counts[k + 1][1] > counts[k + 1][2] / 2)), None)
+    text = (f"At the rating optimum's seat, raising the {glossary.parameter(p)} from {shown(s['value'], up)} to "
+            f"{shown(f['runs']['optimum'][p], up)} lowers {joined(parts)}")
+    return text + (f": its sign turns between {shown(turn[0], ua)} and {shown(turn[1], ua)}" if turn else
+                   ": its sign holds over these values"), turn is not None
 
 
 def _matrix_signs(ctx: Context, factor: str) -> tuple[int, int] | None:
@@ -117,14 +140,19 @@ def sentence(ctx: Context, f: dict, short: bool = False) -> list[str]:
             text += (f" There raising it lowers {s['mu_negative']} of the {s['mu_count']} indicators on average"
                      if short else f" Over the sensitivity's ranges raising it lowers {s['mu_negative']} of the "
                      f"{s['mu_count']} indicators on average (Morris mean effect)")
-            text += ((f", while the matrix's high level raises {signs[0]} of {signs[1]}: the lever's sign depends "
-                      "on the rest of the seat" if short else
+            walk = across_words(f, s)
+            why = (f"turns with the {glossary.parameter(f['across_parameter'])}" if walk and walk[1] else
+                   "depends on the rest of the seat")
+            text += ((f", while the matrix's high level raises {signs[0]} of {signs[1]}: the lever's sign {why}"
+                      if short else
                       f", while in the matrix's cells the study's high level raises {signs[0]} of {signs[1]}: the "
-                      f"lever's sign depends on the rest of the seat{_held(f)}, so the matrix's conclusion on it "
+                      f"lever's sign {why}{_held(f)}, so the matrix's conclusion on it "
                       "holds for the study's seats, not for every seat") if turned else
                      f"; in the matrix's cells the study's high level raises {signs[0]} of {signs[1]}" if signs
                      else "")
             text += " ({sec:sensitivity})." if short else "."
+            if walk:
+                text += f" {walk[0]}" + (" ({sec:sensitivity})." if short else " (sled runs).")
         out.append(text)
     return out
 

@@ -74,11 +74,17 @@ def compare(res: dict, cfg, space, evaluator, rating, means: dict, held: dict) -
             swapped(f"swap:{obj}:{p}", space.names.index(p), v[space.names.index(p)])
     for p in swap:  # the end of the parameter's range farther from the optimum's value
         i = space.names.index(p)
-        far = space.lo[i] if runs[0][2][i] - space.lo[i] > space.hi[i] - runs[0][2][i] else space.hi[i]
-        swapped(f"swap:end:{p}", i, far)
+        swapped(f"swap:end:{p}", i, far_end(space, i, runs[0][2][i]))
+    n_cmp = len(runs)
+    across = _across(cfg, space, runs[0][2], swap)
+    for name, w in across:
+        runs.append((name, first, w, surface.predict(space.unit(w)[None, :]).iloc[0].to_dict()))
     new = np.array([r[2] for r in runs[1:]])
     yv, failed = evaluator.evaluate(new) if len(new) else (pd.DataFrame(), [])
     sims = [main["simulated"]] + [yv.iloc[k].to_dict() for k in range(len(yv))]
+    across_rows = [{"run": name, **dict(zip(space.names, map(float, w))), **sim}
+                   for (name, _, w, _), sim in zip(runs[n_cmp:], sims[n_cmp:])]
+    runs, sims = runs[:n_cmp], sims[:n_cmp]
     points, rows = [], []
     for (name, obj, v, pred), sim in zip(runs, sims):
         s, p = pd.DataFrame([sim]), pd.DataFrame([pred])
@@ -90,7 +96,32 @@ def compare(res: dict, cfg, space, evaluator, rating, means: dict, held: dict) -
                "meets_limits": bool(gsa.feasible(gsa.margins(s, lims), groups)[0])}
         points.append(row)
         rows += [{"run": name, **r} for r in gsa.breakdown(sim, rating)]
-    return {"points": pd.DataFrame(points), "breakdown": pd.DataFrame(rows), "failed": failed}
+    return {"points": pd.DataFrame(points), "breakdown": pd.DataFrame(rows), "failed": failed,
+            "across": across_rows, "across_parameter": str((cfg.compare.get("across") or {}).get("parameter") or "")}
+
+
+def far_end(space, i: int, value: float) -> float:
+    """The end of parameter i's range farther from `value`."""
+    return float(space.lo[i] if value - space.lo[i] > space.hi[i] - value else space.hi[i])
+
+
+def _across(cfg, space, at, swap) -> list:
+    """The runs that show whether a swapped parameter's effect turns with another parameter (`compare.across`):
+    at each of its values, the first optimum with the swapped parameter at the optimum's value and at the far end
+    of its range (everything else held): [(name "across:<swapped>:<value>:<optimum|end>", values)]."""
+    ac = cfg.compare.get("across") or {}
+    a = str(ac.get("parameter") or "")
+    if not a or a not in space.names:
+        return []
+    ia, out = space.names.index(a), []
+    for p in swap:
+        i = space.names.index(p)
+        for v in ac.get("values") or []:
+            for which, x in (("optimum", at[i]), ("end", far_end(space, i, at[i]))):
+                w = np.asarray(at, float).copy()
+                w[ia], w[i] = float(v), x
+                out.append((f"across:{p}:{float(v):g}:{which}", gsa.round6(w)))
+    return out
 
 
 def summary(cmp: dict, means: dict) -> dict:
@@ -120,4 +151,24 @@ def summary(cmp: dict, means: dict) -> dict:
                              "criteria": [{"criterion": c, **{k: (x if isinstance(x, str) else None if pd.isna(x)
                                                                   else round(float(x), 6)) for k, x in r.items()}}
                                           for c, r in d.iterrows()]})
+    out["across"] = across_summary(cmp.get("across") or [], means)
+    out["across_parameter"] = cmp.get("across_parameter") or None
+    return out
+
+
+def across_summary(rows: list, means: dict) -> list:
+    """Per swapped parameter and value of the other: each study indicator at the swapped parameter's optimum value
+    and at its far end, and the change from the far end to the optimum's value."""
+    out = []
+    by = {r["run"]: r for r in rows}
+    for name, r in by.items():
+        _, p, v, which = name.split(":")
+        if which != "optimum" or f"across:{p}:{v}:end" not in by:
+            continue
+        e = by[f"across:{p}:{v}:end"]
+        if not all(math.isfinite(float(x[k])) for x in (r, e) for k in means):  # a failed run (failed.csv)
+            continue
+        out.append({"parameter": p, "value": float(v), "at_optimum": {k: round(float(r[k]), 6) for k in means},
+                    "at_end": {k: round(float(e[k]), 6) for k in means},
+                    "change": {k: round(float(r[k]) - float(e[k]), 6) for k in means}})
     return out
