@@ -360,6 +360,8 @@ def run(cfg, evaluator, space: Space, outputs: list[str], rating: dict | None) -
         if rating is not None and len(yv):  # the optimum's breakdown (breakdown.csv), and the compared ones
             res["compare"] = gsa_compare.compare(res, cfg, space, evaluator, rating, means, held)
             res["compare_summary"] = gsa_compare.summary(res["compare"], means)
+        # the optimum's and the comparison's runs that failed are listed with the sample's (failed.csv)
+        res["failed"] = list(failed) + list(fl) + list((res.get("compare") or {}).get("failed") or [])
     return res
 
 
@@ -560,8 +562,8 @@ def main(cfg: DictConfig) -> None:
     if res["failed"]:  # as the matrix: the outputs are written, the stage says which points failed and exits 1
         for f in res["failed"]:
             print(f"sensitivity: point failed [{f['overrides']}]: {f['error']}", file=sys.stderr)
-        print(f"sensitivity: {len(res['failed'])} of {len(res['x'])} points failed: {out / 'failed.csv'}",
-              file=sys.stderr)
+        print(f"sensitivity: {len(res['failed'])} runs failed (of the sample's {len(res['x'])} points and the "
+              f"optimum's runs): {out / 'failed.csv'}", file=sys.stderr)
         sys.exit(1)
 
 if __name__ == "__main__":

@@ -166,7 +166,7 @@ def across_summary(rows: list, means: dict) -> list:
         if which != "optimum" or f"across:{p}:{v}:end" not in by:
             continue
         e = by[f"across:{p}:{v}:end"]
-        if not all(math.isfinite(float(x[k])) for x in (r, e) for k in means):  # a failed run (failed.csv)
+        if not all(math.isfinite(float(x.get(k, math.nan))) for x in (r, e) for k in means):  # failed (failed.csv)
             continue
         out.append({"parameter": p, "value": float(v), "at_optimum": {k: round(float(r[k]), 6) for k in means},
                     "at_end": {k: round(float(e[k]), 6) for k in means},
