@@ -132,3 +132,31 @@ def test_a_neck_s_mertz_failures_are_stated_plainly_with_their_margins():
                                                "fail")
     assert mertz_sentence(t, "hybrid3") == "meets its 1 Mertz moment checks"
     assert mertz_sentence(t, "rid3") == ""
+
+
+def _lever_row(factor, robust_share, points, robust):
+    return {"factor": factor, "effects": {c: 1.0 for c in ("head_angle", "my_inf", "fx_inf", "my_sup", "fx_sup")},
+            "size": 0.2, "as_study": (5, 5), "robust": robust, "least_share": 0.5, "robust_share": robust_share,
+            "points": points}
+
+
+def test_the_levers_table_caption_follows_the_trends_points():
+    """The caption's robustness level and count of points come from the trends' outputs: change them, the
+    caption changes; without trends it says they were not run."""
+    from pipeline.sections.advice import levers_table
+
+    a = levers_table(None, [_lever_row("d_x", 0.9, 32, (5, 5))]).caption
+    b = levers_table(None, [_lever_row("d_x", 0.75, 20, (4, 5))]).caption
+    c = levers_table(None, [_lever_row("d_x", None, 0, None)]).caption
+    assert "at 90% or more of the 32 points" in a and "at 75% or more of the 20 points" in b
+    assert "over the unpublished inputs (not run)" in c and len({a, b, c}) == 3
+
+
+def test_a_conclusion_s_state_follows_its_verdict():
+    """reproduced, not reproduced or not judged from the verdict (conclusion 3's 'unresolved' needs the
+    out-of-reach cells: tests/test_report.py)."""
+    from pipeline.sections.advice import conclusion_state
+
+    assert conclusion_state(None, 0, {"verdict": True}) == "reproduced"
+    assert conclusion_state(None, 1, {"verdict": False}) == "not reproduced"
+    assert conclusion_state(None, 3, {"verdict": None}) == "not judged"
