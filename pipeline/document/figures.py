@@ -29,60 +29,101 @@ def _save(fig, path: Path) -> Path:
     return path
 
 
-def main_effects(eff: pd.DataFrame, criteria: dict, factors: dict, path: Path, study: bool) -> Path:
-    """One panel per criterion: the effect of each factor change (horizontal bars), the study's beside the
-    model's when `study`. eff: columns criterion, change (a label), effect[, effect_study]."""
-    crits = [c for c in criteria if c in set(eff["criterion"])]
+SECOND_COLOUR = "#c8611d"  # the second criterion of a panel (this model); its study bar is a lighter shade
+GROUP_TITLES = {"deg": "head angle (deg)", "N m": "neck moments (N m)", "N": "neck shear forces (N)"}
+
+
+def by_unit(criteria: dict, units: dict | None) -> list[tuple[str, list[str]]]:
+    """The panels of a figure: one per unit, its criteria in their order ((title, [criteria])), so that a figure
+    of the five criteria has three panels on paper (head angle; the two moments; the two shears); without
+    `units`, one panel per criterion."""
+    if not units:
+        return [(criteria[c], [c]) for c in criteria]
+    groups: dict = {}
+    for c in criteria:
+        groups.setdefault(units[c], []).append(c)
+    return [(GROUP_TITLES.get(u, u) if len(cs) > 1 else criteria[cs[0]], cs) for u, cs in groups.items()]
+
+
+def _colours(k: int) -> tuple[str, str]:
+    """(this model's, the study's) colour of a panel's k-th criterion."""
+    return ((MODEL_COLOUR, STUDY_COLOUR), (SECOND_COLOUR, "#e7b48f"))[k % 2]
+
+
+def main_effects(eff: pd.DataFrame, criteria: dict, factors: dict, path: Path, study: bool,
+                 units: dict | None = None, short: dict | None = None) -> Path:
+    """One panel per unit (`by_unit`): the effect of each factor change (horizontal bars), per criterion of the
+    panel, the study's beside the model's when `study`. eff: columns criterion, change (a label), effect[,
+    effect_study]; `short`: the criteria's names in a panel's legend."""
+    crits = {c: criteria[c] for c in criteria if c in set(eff["criterion"])}
+    panels = by_unit(crits, units)
     changes = list(dict.fromkeys(eff["change"]))
     labels = [factors.get(ch, ch) for ch in changes]
-    height = 0.62 + 0.26 * len(changes) + (0.18 if study else 0)
-    fig, axes = plt.subplots(1, len(crits), figsize=(WIDTH_IN, height), sharey=True)
+    most = max(len(cs) for _, cs in panels)
+    per = most * (2 if study else 1)  # bars per change
+    legend_in = 0.32 + 0.13 * per if study or most > 1 else 0.25  # the tick labels and a panel's legend below
+    height = 0.2 + legend_in + (0.14 * per + 0.12) * len(changes)
+    fig, axes = plt.subplots(1, len(panels), figsize=(WIDTH_IN, height), sharey=True)
     left = (0.15 + 0.052 * max(len(s) for s in labels)) / WIDTH_IN
-    fig.subplots_adjust(left=left, right=0.985, top=1 - 0.2 / height, bottom=(0.45 if study else 0.25) / height,
-                        wspace=0.12)
+    fig.subplots_adjust(left=left, right=0.985, top=1 - 0.2 / height, bottom=legend_in / height, wspace=0.12)
     axes = np.atleast_1d(axes)
     y = np.arange(len(changes))[::-1]
-    h = 0.38 if study else 0.6
-    for ax, c in zip(axes, crits):
-        e = eff[eff["criterion"] == c].set_index("change").reindex(changes)
-        if study:
-            ax.barh(y + h / 2, e["effect_study"], h, color=STUDY_COLOUR, label="study (Table 1)")
-        ax.barh(y - (h / 2 if study else 0), e["effect"], h, color=MODEL_COLOUR, label="this model")
+    h = 0.8 / per
+    for ax, (title, cs) in zip(axes, panels):
+        k = 0
+        for n, c in enumerate(cs):
+            e = eff[eff["criterion"] == c].set_index("change").reindex(changes)
+            model, light = _colours(n)
+            name = (short or {}).get(c, criteria[c]) if len(cs) > 1 else ""
+            sep = ": " if name else ""
+            if study:
+                ax.barh(y + 0.4 - h * (k + 0.5), e["effect_study"], h, color=light, label=f"{name}{sep}study")
+                k += 1
+            ax.barh(y + 0.4 - h * (k + 0.5), e["effect"], h, color=model, label=f"{name}{sep}this model")
+            k += 1
         ax.axvline(0, color="k", lw=0.6)
-        ax.set_title(criteria[c], pad=3)
+        ax.set_title(title, pad=3)
         ax.grid(axis="x", alpha=0.3, lw=0.5)
         ax.tick_params(axis="y", length=0)
+        if len(cs) > 1 or study:  # under the panel, below its tick labels, one entry a line
+            pos = ax.get_position()
+            fig.legend(*ax.get_legend_handles_labels(), loc="upper center", frameon=False, handlelength=1.0,
+                       fontsize=7, borderaxespad=0.0, labelspacing=0.25,
+                       bbox_to_anchor=((pos.x0 + pos.x1) / 2, pos.y0 - 0.22 / height))
     axes[0].set_yticks(y, labels)
-    handles, names = axes[0].get_legend_handles_labels()
-    if study:
-        fig.legend(handles, names, loc="lower center", ncol=2, frameon=False, borderaxespad=0.1,
-                   handlelength=1.2)
     return _save(fig, path)
 
 
-def comparison(side: pd.DataFrame, criteria: dict, rho: dict, path: Path) -> Path:
-    """This model against the study, cell by cell, one panel per criterion, the cells numbered."""
-    crits = list(criteria)
-    fig, axes = plt.subplots(2, 3, figsize=(WIDTH_IN, 4.3))
-    fig.subplots_adjust(left=0.075, right=0.985, bottom=0.085, top=0.95, wspace=0.32, hspace=0.42)
-    for ax, c in zip(axes.flat, crits):
-        x, yv = side[f"{c}_study"].astype(float), side[c].astype(float)
-        ax.scatter(x, yv, s=10, color=MODEL_COLOUR, zorder=3)
-        hi = max(float(x.max()), float(yv.max())) * 1.08 + 1e-9
-        lo = min(0.0, float(x.min()), float(yv.min()))
+def comparison(side: pd.DataFrame, criteria: dict, rho: dict, path: Path, units: dict | None = None,
+               short: dict | None = None) -> Path:
+    """This model against the study, cell by cell, one panel per unit (`by_unit`; a marker and colour per
+    criterion of the panel, its rank correlation in the legend), the cells numbered."""
+    panels = by_unit(dict(criteria), units)
+    fig, axes = plt.subplots(1, len(panels), figsize=(WIDTH_IN, 2.75), squeeze=False)
+    axes = axes[0]
+    fig.subplots_adjust(left=0.075, right=0.985, bottom=0.3, top=0.92, wspace=0.32)
+    for ax, (title, cs) in zip(axes, panels):
+        xs = pd.concat([side[f"{c}_study"].astype(float) for c in cs])
+        ys = pd.concat([side[c].astype(float) for c in cs])
+        hi = max(float(xs.max()), float(ys.max())) * 1.08 + 1e-9
+        lo = min(0.0, float(xs.min()), float(ys.min()))
+        for n, c in enumerate(cs):
+            r = rho.get(c)
+            name = (short or {}).get(c, criteria[c]) if len(cs) > 1 else "cells"
+            ax.scatter(side[f"{c}_study"].astype(float), side[c].astype(float), s=10, color=_colours(n)[0],
+                       marker="os"[n % 2], zorder=3,
+                       label=name + (f", rank correlation {r:.2f}" if r is not None else ""))
         ax.plot([lo, hi], [lo, hi], color="k", lw=0.6, ls=":")
         ax.set_xlim(lo, hi)
         ax.set_ylim(lo, hi)
-        r = rho.get(c)
-        ax.set_title(criteria[c] + (f", rank correlation {r:.2f}" if r is not None else ""), pad=3)
+        ax.set_title(title, pad=3)
         ax.set_xlabel("study (Table 1)")
         ax.set_ylabel("this model")
         ax.grid(alpha=0.3, lw=0.5)
-    for ax in axes.flat[len(crits):]:
-        ax.axis("off")
-    for ax, c in zip(axes.flat, crits):  # the layout is final: the labels are placed in it
-        _label_points(fig, ax, list(zip(side["test"].astype(int), side[f"{c}_study"].astype(float),
-                                        side[c].astype(float))))
+        ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), frameon=False, handletextpad=0.2, fontsize=7)
+    for ax, (_, cs) in zip(axes, panels):  # the layout is final: the labels are placed in it
+        _label_points(fig, ax, [(int(t), float(a), float(b)) for c in cs for t, a, b in
+                                zip(side["test"], side[f"{c}_study"], side[c])])
     return _save(fig, path)
 
 

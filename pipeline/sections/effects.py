@@ -51,11 +51,12 @@ def headline_figure(ctx: Context) -> Figure:
             rows.append(row)
     eff = pd.DataFrame(rows)
     labels = {c: f"{CRIT_SHORT[c]} ({CRIT[c][1]})" for c in CRITERIA}
-    path = rf.main_effects(eff, labels, {}, ctx.figdir / "main_effects.svg", study=ctx.study is not None)
+    path = rf.main_effects(eff, labels, {}, ctx.figdir / "main_effects.svg", study=ctx.study is not None,
+                           units={c: CRIT[c][1] for c in CRITERIA}, short=CRIT_SHORT)
     if ctx.study:
         cap = ("Main effects, the study beside this model: the change of each criterion's mean over the "
-               f"{len(m.table)} cells when a factor goes from its soft (near) to its stiff (far) level; grey the study's "
-               "Table 1, blue this model.")
+               f"{len(m.table)} cells when a factor goes from its soft (near) to its stiff (far) level; a panel per unit, "
+               "the study's Table 1 in the lighter shade beside this model.")
     else:
         cap = ("Main effects of this matrix: the change of each criterion's mean over the cells when a factor "
                "goes from its first to its later level (no study to compare with: see the text).")

@@ -99,7 +99,8 @@ def matrix_section(ctx: Context) -> list:
     rho = {c: side[c].rank().corr(side[f"{c}_study"].rank()) for c in CRITERIA}
     rho = {c: (None if np.isnan(v) else float(v)) for c, v in rho.items()}
     crit_labels = {c: f"{CRIT_SHORT[c]} ({CRIT[c][1]})" for c in CRITERIA}
-    fig = rf.comparison(side, crit_labels, rho, ctx.figdir / "comparison.svg")
+    fig = rf.comparison(side, crit_labels, rho, ctx.figdir / "comparison.svg", units={c: CRIT[c][1] for c in CRITERIA},
+                        short=CRIT_SHORT)
     n_agree = sum(1 for c in CRITERIA for f in FACTORS
                   if np.sign(main_effect(side, c, f)) == np.sign(main_effect(side.assign(**{c: side[f"{c}_study"]}),
                                                                                 c, f)))
@@ -115,5 +116,6 @@ def matrix_section(ctx: Context) -> list:
             Table("matrix", "The 2⁴ matrix: this model beside the study's Table 1, cell by cell.", side, cols,
                   header_groups=groups, small=True),
             Figure("comparison", "This model against the study's Table 1, cell by cell (numbers: the test), one "
-                   f"panel per criterion, with the rank correlation over the {len(side)} cells; dotted: equal values.",
+                   f"panel per unit, each criterion with its rank correlation over the {len(side)} cells; dotted: "
+                   "equal values.",
                    fig)]
