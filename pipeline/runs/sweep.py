@@ -1,7 +1,8 @@
 """One sweep over any set of cells: a Hydra multirun of pipeline.simulate (the cells sweeper,
-hydra_plugins/cells_sweeper) through the configured launcher, watched with its progress until it ends (Ctrl-C ends
-the sweep's processes: `Interrupted`); reading the job directories back (`gather`); and composing a cell once (the
-composition index, `compose_cell`) to look it up in the result cache (`from_cache`, pipeline/runs/cache.py).
+hydra_plugins/cells_sweeper: the cells in chunks, several a job, those sharing a settled state together) through the
+configured launcher, watched with its progress in cells until it ends (Ctrl-C ends the sweep's processes:
+`Interrupted`); reading the cells' directories back (`gather`); and composing a cell once (the composition index,
+`compose_cell`) to look it up in the result cache (`from_cache`, pipeline/runs/cache.py).
 """
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ import signal
 import subprocess
 import sys
 import time
+from functools import lru_cache
 from pathlib import Path
 
 import yaml
@@ -79,22 +81,54 @@ def _end(proc) -> None:
             continue
 
 
+@lru_cache(maxsize=None)
+def _package(group: str) -> str:
+    """Where a config group's options go (the `# @package` line of an option's header; else the group)."""
+    for f in sorted((ROOT / "conf" / group).glob("*.yaml")):
+        for line in f.read_text().splitlines():
+            if not line.startswith("#"):
+                break
+            if line.startswith("# @package"):
+                return line.split(None, 2)[2].strip()
+        break
+    return group
+
+
+def settling_read(overrides) -> list[str]:
+    """The overrides of a cell that its settling reads: without those of keys the settled state is shared over
+    (pipeline.runs.cache.SETTLE_FREE; a config group's choice counts by the keys it sets). Cells with the same
+    list share a settled state."""
+    from pipeline.runs.cache import SETTLE_FREE
+
+    kept = []
+    for o in overrides:
+        key = str(o).partition("=")[0].lstrip("+~")
+        if "." not in key and (ROOT / "conf" / key).is_dir():
+            key = _package(key)
+        top, _, rest = key.partition(".")
+        if top in SETTLE_FREE and (SETTLE_FREE[top] is None or rest.split(".")[0] in SETTLE_FREE[top]):
+            continue
+        kept.append(str(o))
+    return kept
+
+
 def run_cells(cells_: list[Cell], fixed, launcher, n_jobs, figures, sweep_dir: Path, progress: Progress,
-              base: int = 0) -> None:
+              base: int = 0, chunk_size: int | None = None) -> None:
     """One Hydra multirun of pipeline.simulate over these cells (the cells sweeper, hydra_plugins/cells_sweeper:
-    any set of cells, not only a product), through the configured launcher, watched until it ends. The sweep
-    runs in its own process group, so Ctrl-C reaches this stage only, which then ends the sweep
-    (Interrupted)."""
+    any set of cells, not only a product, in chunks of `chunk_size` cells a job, None: from the number of cells
+    and workers), through the configured launcher, watched until it ends. The sweep runs in its own process
+    group, so Ctrl-C reaches this stage only, which then ends the sweep (Interrupted)."""
     sweep_dir.parent.mkdir(parents=True, exist_ok=True)
     cells_file = sweep_dir.parent / f"{sweep_dir.name}.cells.json"
-    cells_file.write_text(json.dumps([c.overrides for c in cells_]))
+    cells_file.write_text(json.dumps({"cells": [c.overrides for c in cells_],
+                                      "groups": [settling_read(c.overrides) for c in cells_]}))
     # a job writes what the stage reads back (indicators.json, sim.json) and its config; a cell's channels are
     # in the result cache (the job directories go with the next sweep), unless fixed asks for them
     keep = [f"output.{k}=false" for k in ("channels", "isomme")
             if not any(str(o).lstrip("+").startswith(f"output.{k}=") for o in fixed)]
     cmd = [sys.executable, "-m", "pipeline.simulate", "-m", *keep, *fixed, f"output.figures={str(figures).lower()}",
            "hydra/sweeper=cells", f"hydra.sweeper.cells_file={cells_file}", f"hydra.sweep.dir={sweep_dir}",
-           f"hydra/launcher={launcher}"]
+           f"hydra/launcher={launcher}", *([f"hydra.sweeper.chunk_size={int(chunk_size)}"] if chunk_size else [])]
     if launcher == "joblib":
         cmd.append(f"hydra.launcher.n_jobs={n_jobs}")
     env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
