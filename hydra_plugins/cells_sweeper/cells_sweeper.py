@@ -54,12 +54,14 @@ def workers(launcher) -> int:
 def auto_size(n_cells: int, n_workers: int) -> int:
     """Cells a chunk. A job's start (composition, its record, a worker's dispatch) costs about one cell, and the
     sweep's end waits on average for half a chunk: the wall (n + c) / w + n / (2 c) is least at
-    c = sqrt(n w / 2) chunks, rounded up to a whole number of rounds of the workers (at most one a cell)."""
+    c = sqrt(n w / 2) chunks, rounded up to a whole number of rounds of the workers (at most one a cell), and
+    every worker given a chunk."""
     if n_cells <= 0:
         return 1
     c = max(n_workers, math.ceil(math.sqrt(n_cells * n_workers / 2)))
     c = min(n_cells, math.ceil(c / n_workers) * n_workers)
-    return math.ceil(n_cells / c)
+    size = math.ceil(n_cells / c)
+    return size if math.ceil(n_cells / size) >= min(n_workers, n_cells) else max(1, n_cells // c)
 
 
 def plan(groups: list, size: int) -> list[list[int]]:
