@@ -21,6 +21,8 @@ out_of_reach: 0.30
 extra: []             # more overrides for every cell, after `fixed` (e.g. extra=['cache.dir=/scratch/c'])
 launcher: joblib      # hydra/launcher of the sweep: joblib, submitit_local, slurm (conf/hydra/launcher), basic
 n_jobs: -1            # joblib launcher workers (-1: every core)
+chunk_size: null      # cells a sweep job runs in one process (null: from the number of cells and the workers;
+                      # 1: one job a cell)
 output_dir: outputs/matrix
 reference: ""         # the study's Table 1 CSV; empty: reference/paper_table1.csv
 figures: false        # per-cell summary.png and kinematics.png (slow: off for the matrix)

@@ -210,6 +210,10 @@ def check(mcfg, ctx) -> None:
     fixed = check_overrides("fixed", mcfg.fixed, ctx) + check_overrides("extra", mcfg.get("extra") or [], ctx)
     check_option("launcher", mcfg.launcher, ctx, "hydra/launcher")
     check_n_jobs(mcfg.n_jobs)
+    size = mcfg.get("chunk_size")
+    if size is not None and (isinstance(size, bool) or not isinstance(size, int) or size < 1):
+        raise Refusal(f"chunk_size = {size}: cells a sweep job runs, a whole number from 1 (1: one job a cell), or "
+                      "null (from the number of cells and the workers)")
     if not isinstance(mcfg.figures, bool):
         raise Refusal(f"figures = {mcfg.figures}: accepted: true, false")
     if mcfg.reference:
@@ -313,7 +317,8 @@ def _results(all_cells, fixed, design, index, mcfg, out, save_index, sweep, labe
     shutil.rmtree(sweep_root, ignore_errors=True)
     progress = Progress(len(missing), label)
     try:
-        run_cells(missing, fixed, mcfg.launcher, mcfg.n_jobs, mcfg.figures, sweep_root / sweep, progress)
+        run_cells(missing, fixed, mcfg.launcher, mcfg.n_jobs, mcfg.figures, sweep_root / sweep, progress,
+                  chunk_size=mcfg.get("chunk_size"))
     except Interrupted:
         done = 0
         for d in sorted(sweep_root.glob("*")) if sweep_root.is_dir() else []:

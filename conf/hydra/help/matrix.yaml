@@ -27,6 +27,7 @@ template: |
     out_of_reach=0.3              m behind the head for the cells without the headrest (null: not run)
     launcher=joblib               hydra/launcher of the sweep: basic, joblib, submitit_local, submitit_slurm, slurm
     n_jobs=-1                     joblib workers (-1: every core)
+    chunk_size=null               cells a sweep job runs in one process (null: from the cells and workers)
     output_dir=outputs/matrix     reference=PATH (the study's Table 1 CSV)   figures=false (per-cell figures)
 
   == Current values ==

@@ -4,7 +4,8 @@
 # or python -m pipeline.simulate -m hydra/launcher=slurm k_joint=soft,stiff ...
 defaults:
   - submitit_slurm
-timeout_min: 20          # one sled run takes seconds; leaves room for a slow node
+timeout_min: 20          # a job's start; the cells sweeper adds hydra.sweeper.minutes_per_cell (1) for every cell
+                         # of its chunk (one sled run takes seconds: room for a slow node)
 cpus_per_task: 1
 tasks_per_node: 1
 mem_gb: 2
