@@ -35,7 +35,18 @@ def _clean(out: Path, keep_dir: bool):
 
 def check(cfg, ctx) -> None:
     """The precheck of a run (every composed value of a multirun): the physics validation and the pulse's
-    warnings, before Hydra makes a run directory."""
+    warnings, before Hydra makes a run directory. A stage's sweep (the cells sweeper: its cells come from a file,
+    checked by the stage, each validated and built in its chunk) has only the arguments' config validated here,
+    so that its master process does not load the physics (models.scene) it never runs."""
+    if ctx.multirun and "hydra/sweeper=cells" in ctx.overrides:
+        from models.errors import ConfigError
+        from models.schema import validate
+
+        try:
+            validate(cfg)
+        except ConfigError as e:
+            raise Refusal(str(e)) from None
+        return
     check_sim(cfg, ctx=ctx)
 
 

@@ -193,3 +193,15 @@ def test_submitit_local_runs_the_same_chunks(app):
     assert not failed and sorted(int(c["x"]) for c in results) == [1, 2, 3, 4]
     pids = [json.loads((d / str(i) / "indicators.json").read_text())["pid"] for i in range(4)]
     assert pids[0] == pids[1] and pids[2] == pids[3]
+
+
+def test_a_stages_sweep_master_checks_its_arguments_without_loading_the_physics(tmp_path):
+    (tmp_path / "cells.json").write_text("[]")
+    base = [sys.executable, "-X", "importtime", "-m", "pipeline.simulate", "-m", "hydra/sweeper=cells",
+            f"hydra.sweeper.cells_file={tmp_path / 'cells.json'}", f"hydra.sweep.dir={tmp_path / 's'}"]
+    env = dict(os.environ, PYTHONPATH=str(ROOT))
+    p = subprocess.run(base + ["output.channels=false"], cwd=ROOT, env=env, capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr[-2000:]
+    assert "| models.scene" not in p.stderr and "| pybullet" not in p.stderr
+    q = subprocess.run(base + ["solver.dt=-1"], cwd=ROOT, env=env, capture_output=True, text=True, timeout=300)
+    assert q.returncode == 2 and "solver.dt" in q.stderr.splitlines()[-1]
