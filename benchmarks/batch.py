@@ -1,6 +1,7 @@
 """Benchmark: batch efficiency of the sweep stages, floor / (wall x workers), measured in one run.
 
     python benchmarks/batch.py [--stages trends,matrix,sensitivity] [--points 32] [--n-jobs 2] [--sobol-n N]
+                               [--before DIR]
 
 wall: the whole stage command (`python -m pipeline.<stage>`, process start included) on an empty result cache and
 output folder. floor: the same stage in this process with its sweeps replaced by the same cells composed once each
@@ -8,7 +9,8 @@ output folder. floor: the same stage in this process with its sweeps replaced by
 state share it here too); the floor is the time of those runs, not of the stage's own work around them. workers:
 the joblib workers of the sweep (n_jobs; -1: every core; trends takes the matrix's, every core). Trends at its default 32 points (512 cells), the matrix
 with its out-of-reach twin (32 cells), the sensitivity at its default Morris sample, or at Sobol's base sample N
-with --sobol-n (method.name=sobol method.n=N). Writes outputs/benchmarks/batch.json. Not a test: timings depend
+with --sobol-n (method.name=sobol method.n=N). --before DIR: the stage's wall with the code of another checkout
+as well (the same cells, its own empty cache), for a before/after on one day. Writes outputs/benchmarks/batch.json. Not a test: timings depend
 on the machine and its load (other processes sharing the cores slow the wall more than the floor).
 """
 from __future__ import annotations
@@ -25,7 +27,6 @@ from _common import show, write  # noqa: E402  (benchmarks/, the script's own fo
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-ENV = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
 
 
 def stage_args(stage: str, tmp: Path, tag: str, a) -> list[str]:
@@ -37,10 +38,12 @@ def stage_args(stage: str, tmp: Path, tag: str, a) -> list[str]:
     return [f"output_dir={tmp / tag / stage}", f"extra=['cache.dir={cache}']", *more]
 
 
-def wall(stage: str, args: list[str], tmp: Path) -> float:
+def wall(stage: str, args: list[str], tmp: Path, root: Path = ROOT) -> float:
+    """The stage command's wall time, with the code of `root` (another checkout: the same stage before a change)."""
     cmd = [sys.executable, "-m", f"pipeline.{stage}", *args, f"hydra.run.dir={tmp / 'hydra' / stage}"]
+    env = dict(os.environ, PYTHONPATH=str(root) + os.pathsep + os.environ.get("PYTHONPATH", ""))
     t0 = time.perf_counter()
-    p = subprocess.run(cmd, cwd=ROOT, env=ENV, capture_output=True, text=True)
+    p = subprocess.run(cmd, cwd=root, env=env, capture_output=True, text=True)
     dt = time.perf_counter() - t0
     if p.returncode != 0:
         sys.exit(f"{' '.join(cmd)}\n{p.stderr[-3000:]}")
@@ -98,6 +101,7 @@ def main(argv):
 
     a = {"points": int(opt("--points", 32)), "n_jobs": int(opt("--n-jobs", -1)), "sobol_n": int(opt("--sobol-n", 0))}
     stages = opt("--stages", "trends,matrix").split(",")
+    before = Path(opt("--before", "")) if "--before" in argv else None
     workers = a["n_jobs"] if a["n_jobs"] > 0 else (os.cpu_count() or 1) + 1 + a["n_jobs"]
     res = {"date": time.strftime("%Y-%m-%d %H:%M"), "workers": workers, "cpus": os.cpu_count(),
            "load_1min_start": os.getloadavg()[0], **a}
@@ -108,6 +112,9 @@ def main(argv):
         for stage in stages:
             w = wall(stage, stage_args(stage, tmp, "wall", a), tmp)
             f, n = floor(stage, stage_args(stage, tmp, "floor", a))
+            if before is not None:
+                wb = wall(stage, stage_args(stage, tmp, "before", a), tmp, before)
+                res.update({f"{stage}_wall_before_s": wb, f"{stage}_efficiency_before": f / (wb * workers)})
             res.update({f"{stage}_cells": n, f"{stage}_wall_s": w, f"{stage}_floor_s": f,
                         f"{stage}_floor_s_per_cell": f / max(n, 1), f"{stage}_efficiency": f / (w * workers)})
             print(f"{stage}: {n} cells, wall {w:.1f} s, floor {f:.1f} s, efficiency {f / (w * workers):.2f}",
