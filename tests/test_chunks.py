@@ -205,3 +205,13 @@ def test_a_stages_sweep_master_checks_its_arguments_without_loading_the_physics(
     assert "| models.scene" not in p.stderr and "| pybullet" not in p.stderr
     q = subprocess.run(base + ["solver.dt=-1"], cwd=ROOT, env=env, capture_output=True, text=True, timeout=300)
     assert q.returncode == 2 and "solver.dt" in q.stderr.splitlines()[-1]
+
+
+@pytest.mark.parametrize("value", ["0", "-2", "two", "1.5", "true"])
+def test_a_bad_chunk_size_is_refused_with_one_line(tmp_path, value):
+    p = subprocess.run([sys.executable, "-m", "pipeline.matrix", f"chunk_size={value}", f"output_dir={tmp_path / 'm'}",
+                        f"hydra.run.dir={tmp_path / 'h'}"], cwd=ROOT, env=dict(os.environ, PYTHONPATH=str(ROOT)),
+                       capture_output=True, text=True, timeout=300)
+    lines = [ln for ln in p.stderr.splitlines() if ln.strip()]
+    assert p.returncode == 2 and len(lines) == 1 and "chunk_size" in lines[0], p.stderr
+    assert not (tmp_path / "m").exists()
