@@ -302,39 +302,48 @@ def _stored(out: Path) -> dict:
         return {}
 
 
-def _results(all_cells, fixed, design, index, mcfg, out, save_index, sweep, label) -> tuple[dict, list]:
-    """The cells' indicators with these fixed overrides, from the result cache or one sweep of the missing ones
-    (its job directories under out/sweep/<sweep>); and the failed cells. Ctrl-C ends the stage (exit 130)."""
-    results, missing = from_cache(all_cells, fixed, index)
-    failed = []
-    if not missing:
-        print(f"{label}: all {len(all_cells)} cells served from the cache", file=sys.stderr)
-        return results, failed
-    if results:
-        print(f"{label}: {len(all_cells)} cells, {len(results)} from the cache, {len(missing)} to run",
-              file=sys.stderr, flush=True)
+def _results(all_cells, parts, design, index, mcfg, out, save_index) -> list[tuple[dict, list]]:
+    """For each part (its fixed overrides, its label): the cells' indicators, from the result cache or one sweep of
+    the missing cells of every part (its cells' directories under out/sweep/<part>/), and its failed cells. A part's
+    fixed overrides beyond the first part's go to its cells' own overrides (a part that sets a factor of the design
+    runs in a sweep of its own: its cells' records would read back as other cells). Ctrl-C ends the stage (exit
+    130)."""
+    extra = [dict(o.split("=", 1) for o in fixed[len(parts[0][0]):]) for fixed, _ in parts]
+    if any(set(e) & set(design) for e in extra):
+        return [r for part in parts for r in _results(all_cells, [part], design, index, mcfg, out, save_index)]
+    got, todo, dirs = [], [], []
+    for p, (fixed, label) in enumerate(parts):
+        results, missing = from_cache(all_cells, fixed, index)
+        if not missing:
+            print(f"{label}: all {len(all_cells)} cells served from the cache", file=sys.stderr)
+        elif results:
+            print(f"{label}: {len(all_cells)} cells, {len(results)} from the cache, {len(missing)} to run",
+                  file=sys.stderr, flush=True)
+        got.append((results, []))
+        todo += [c.with_(extra[p]) for c in missing]
+        dirs += [f"{p}/{k}" for k in range(len(missing))]
+    if not todo:
+        return got
     sweep_root = out / "sweep"
     shutil.rmtree(sweep_root, ignore_errors=True)
-    progress = Progress(len(missing), label)
+    progress = Progress(len(todo), parts[0][1])
     try:
-        run_cells(missing, fixed, mcfg.launcher, mcfg.n_jobs, mcfg.figures, sweep_root / sweep, progress,
-                  chunk_size=mcfg.get("chunk_size"))
+        run_cells(todo, parts[0][0], mcfg.launcher, mcfg.n_jobs, mcfg.figures, sweep_root, progress,
+                  chunk_size=mcfg.get("chunk_size"), dirs=dirs)
     except Interrupted:
-        done = 0
-        for d in sorted(sweep_root.glob("*")) if sweep_root.is_dir() else []:
-            if d.is_dir():
-                done += len(gather(d, design, index, fixed, partial=True)[0])
+        done = sum(len(gather(sweep_root / str(p), design, index, fixed, partial=True)[0])
+                   for p, (fixed, _) in enumerate(parts))
         save_index()
         shutil.rmtree(sweep_root, ignore_errors=True)
-        have = len(results) + done
-        print(f"{label}: interrupted with {have}/{len(all_cells)} cells done (kept in the result cache); rerun "
-              f"the same command to resume with the {len(all_cells) - have} missing cells", file=sys.stderr)
+        have, total = sum(len(r) for r, _ in got) + done, len(all_cells) * len(parts)
+        print(f"{parts[0][1]}: interrupted with {have}/{total} cells done (kept in the result cache); rerun "
+              f"the same command to resume with the {total - have} missing cells", file=sys.stderr)
         sys.exit(130)
-    for d in sorted(p for p in sweep_root.iterdir() if p.is_dir() and not p.name.startswith(".")):
-        res, fl = gather(d, design, index, fixed)
-        results.update(res)
-        failed += fl
-    return results, failed
+    for p, (fixed, _) in enumerate(parts):
+        res, fl = gather(sweep_root / str(p), design, index, fixed)
+        got[p][0].update(res)
+        got[p][1].extend(fl)
+    return got
 
 
 @stage("matrix", check=check, open_keys=("design",))
@@ -358,12 +367,13 @@ def main(mcfg: DictConfig) -> None:
         except OSError as e:
             fail(f"output error: output_dir = {out}: cannot write there ({e.strerror or e})")
 
-    results, failed = _results(all_cells, fixed, design, index, mcfg, out, save_index, "0", "matrix")
     reach = mcfg.get("out_of_reach")
+    parts = [(fixed, "matrix")] + ([] if reach is None else [  # the same cells, the head never reaching the headrest
+        ([*fixed, f"design.d_x.distance={reach}"], "matrix, headrest out of reach")])
+    (results, failed), *twin = _results(all_cells, parts, design, index, mcfg, out, save_index)  # one sweep
     free = None
-    if reach is not None and not failed:  # the same cells, the head never reaching the headrest
-        fr, ffail = _results(all_cells, [*fixed, f"design.d_x.distance={reach}"], design, index, mcfg, out,
-                             save_index, "1", "matrix, headrest out of reach")
+    if twin and not failed:  # (not the matrix without the headrest where the matrix itself has failed cells)
+        fr, ffail = twin[0]
         failed += [dict(f, cell=[*f["cell"], f"design.d_x.distance={reach}"]) for f in ffail]
         free = table(design, fr).assign(headrest_distance=float(reach))  # m behind the head, as run
         touched = headrest_met(free)

@@ -217,7 +217,9 @@ def test_the_same_cells_with_the_headrest_out_of_reach_run_beside_the_matrix(tmp
     assert (free["headrest_distance"] == 0.3).all()
     assert t1["headrest_contact_time"].notna().all() and free["headrest_contact_time"].isna().all()
     assert (free["head_angle"] > t1["head_angle"] + 5.0).all(), (free["head_angle"], t1["head_angle"])
-    assert "matrix, headrest out of reach: 2/2 cells done" in p.stderr
+    assert "matrix: 4/4 cells done" in p.stderr  # the matrix and its twin in one sweep (they share settled states)
+    plan = (tmp_path / "reach" / "sweep" / ".chunks.json").read_text()
+    assert '"dirs": ["0/0", "0/1", "1/0", "1/1"]' in plan
     _matrix(tmp_path, "plain", {"k_joint": ["soft"]}, fixed)
     plain = pd.read_csv(tmp_path / "plain" / "out_of_reach.csv")
     assert plain.empty and list(plain.columns[:2]) == ["test", "k_joint"]

@@ -3,13 +3,14 @@
 Hydra's basic sweeper runs the Cartesian product of the swept values. A study's matrix often needs a given set
 of cells instead: the cells of a matrix the result cache does not hold yet (a resumed matrix), or a half
 fraction of a factorial (the identification fits on one half and predicts the other). FILE is a JSON list of
-cells, each a list of overrides (["k_joint=soft", "d_x=near", ...]), or {"cells": [...], "groups": [...]} where
-cells of one group (e.g. those sharing a settled state) go to one chunk where that is free; the command line's
-own overrides are added to every cell.
+cells, each a list of overrides (["k_joint=soft", "d_x=near", ...]), or {"cells": [...], "groups": [...],
+"dirs": [...]} where cells of one group (e.g. those sharing a settled state) go to one chunk where that is free
+and `dirs` names each cell's directory in the sweep directory (default: its index); the command line's own
+overrides are added to every cell.
 
 The cells go to the configured launcher (joblib, submitit, ...) in chunks, one job a chunk: a job composes the
 config once per distinct set of group choices, runs the app's task for each of its cells in its own process
-(chunk.ChunkTask) and writes each cell's directory `<sweep dir>/<cell index>` as a job of its own would (its
+(chunk.ChunkTask) and writes each cell's directory `<sweep dir>/<cell index or dir>` as a job of its own would (its
 `.hydra/overrides.yaml` last). The job directories are `<sweep dir>/.chunk<N>`. A chunk's size comes from the
 number of cells and the launcher's workers (`chunk_size`: 0), or is given (`hydra.sweeper.chunk_size=8`;
 1: one job a cell). A launcher with a job time limit (`timeout_min`: SLURM, submitit) gets `minutes_per_cell`
@@ -83,18 +84,24 @@ def plan(groups: list, size: int) -> list[list[int]]:
     return chunks + ([cur] if cur else [])
 
 
-def read_cells(path: str) -> tuple[list, list]:
+def read_cells(path: str) -> tuple[list, list, list]:
     if not path:
         raise ValueError("hydra.sweeper.cells_file: empty; give a JSON file with a list of cells (override lists)")
     data = json.loads(Path(path).read_text())
-    cells, groups = (data.get("cells"), data.get("groups")) if isinstance(data, dict) else (data, None)
+    cells, groups, dirs = (data.get("cells"), data.get("groups"), data.get("dirs")) if isinstance(data, dict) \
+        else (data, None, None)
     if not isinstance(cells, list) or not all(isinstance(c, list) for c in cells):
         raise ValueError(f"hydra.sweeper.cells_file = {path}: must hold a JSON list of override lists")
     if groups is None:
         groups = list(range(len(cells)))
     if not isinstance(groups, list) or len(groups) != len(cells):
         raise ValueError(f"hydra.sweeper.cells_file = {path}: 'groups' must give one group a cell")
-    return cells, [json.dumps(g) for g in groups]
+    dirs = [str(i) for i in range(len(cells))] if dirs is None else [str(d) for d in dirs]
+    if len(dirs) != len(cells) or len(set(dirs)) != len(dirs) or any(
+            d.startswith((".", "/")) or ".." in Path(d).parts for d in dirs):
+        raise ValueError(f"hydra.sweeper.cells_file = {path}: 'dirs' must give each cell a directory of its own "
+                         "inside the sweep directory (relative, not starting with a dot)")
+    return cells, [json.dumps(g) for g in groups], dirs
 
 
 class CellsSweeper(Sweeper):
@@ -111,7 +118,7 @@ class CellsSweeper(Sweeper):
         if self.chunk_size < 0:
             raise ValueError(f"hydra.sweeper.chunk_size = {self.chunk_size}: must be 0 (from the number of cells "
                              "and workers) or a whole number of cells a job")
-        cells, groups = read_cells(self.cells_file)
+        cells, groups, dirs = read_cells(self.cells_file)
         if not cells:
             return []
         size = self.chunk_size or auto_size(len(cells), workers(self.config.hydra.launcher))
@@ -123,7 +130,7 @@ class CellsSweeper(Sweeper):
         sweep_dir = Path(self.config.hydra.sweep.dir)
         sweep_dir.mkdir(parents=True, exist_ok=True)
         (sweep_dir / PLAN).write_text(json.dumps({"cells": [list(arguments) + [str(o) for o in c] for c in cells],
-                                                  "chunks": chunks}))
+                                                  "dirs": dirs, "chunks": chunks}))
         self.launcher = Plugins.instance().instantiate_launcher(
             hydra_context=self.hydra_context, task_function=ChunkTask(self.task_function), config=self.config)
         # a chunk's job directory beside its cells' (a name gather and the progress skip)

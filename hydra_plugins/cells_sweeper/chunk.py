@@ -4,7 +4,7 @@
 plan, cells_sweeper.PLAN). For each of its cells it makes the cell's configuration (`Composer`: Hydra composes
 once per distinct set of config group choices; the cell's value overrides are then applied with Hydra's own
 override code, in the order Hydra applies them, so the config equals Hydra's composition of the same overrides),
-points Hydra's runtime record at the cell's directory `<sweep dir>/<cell index>` (its output_dir, its task
+points Hydra's runtime record at the cell's directory `<sweep dir>/<its dir>` (its output_dir, its task
 overrides) and calls the app's task there. A cell that raises (or exits) fails alone: `failed.json` in its
 directory says why and by which overrides, and the chunk goes on. The cell's `.hydra/overrides.yaml`, which the
 reader of the sweep (pipeline.runs.sweep.gather) keys a result by, goes in last: a chunk whose process dies
@@ -104,7 +104,7 @@ class ChunkTask:
         failed = 0
         for i in mine:
             overrides = plan["cells"][i]
-            out = (sweep_dir / str(i)).absolute()
+            out = (sweep_dir / plan["dirs"][i]).absolute()
             out.mkdir(parents=True, exist_ok=True)
             with read_write(hc), open_dict(hc):
                 hc.runtime.output_dir = str(out)

@@ -60,9 +60,9 @@ def end_interrupted(label: str, out: Path):
     sys.exit(130)
 
 
-def _finished(sweep_root: Path) -> int:
-    return sum(1 for job in sweep_root.glob("*/*") if job.is_dir() and not job.name.startswith(".")
-               and ((job / "indicators.json").is_file() or (job / "failed.json").is_file()))
+def _finished(sweep_dir: Path, dirs: list[str]) -> int:
+    """The cells of the sweep with a result file (indicators.json, or failed.json for a failed cell)."""
+    return sum(1 for d in dirs if (sweep_dir / d / "indicators.json").is_file() or (sweep_dir / d / "failed.json").is_file())
 
 
 def _end(proc) -> None:
@@ -113,14 +113,16 @@ def settling_read(overrides) -> list[str]:
 
 
 def run_cells(cells_: list[Cell], fixed, launcher, n_jobs, figures, sweep_dir: Path, progress: Progress,
-              base: int = 0, chunk_size: int | None = None) -> None:
+              base: int = 0, chunk_size: int | None = None, dirs: list[str] | None = None) -> None:
     """One Hydra multirun of pipeline.simulate over these cells (the cells sweeper, hydra_plugins/cells_sweeper:
     any set of cells, not only a product, in chunks of `chunk_size` cells a job, None: from the number of cells
-    and workers), through the configured launcher, watched until it ends. The sweep runs in its own process
-    group, so Ctrl-C reaches this stage only, which then ends the sweep (Interrupted)."""
-    sweep_dir.parent.mkdir(parents=True, exist_ok=True)
-    cells_file = sweep_dir.parent / f"{sweep_dir.name}.cells.json"
-    cells_file.write_text(json.dumps({"cells": [c.overrides for c in cells_],
+    and workers), through the configured launcher, watched until it ends; each cell's directory is
+    sweep_dir/<its index>, or sweep_dir/<its entry of `dirs>`. The sweep runs in its own process group, so Ctrl-C
+    reaches this stage only, which then ends the sweep (Interrupted)."""
+    sweep_dir.mkdir(parents=True, exist_ok=True)
+    cells_file = sweep_dir / ".cells.json"  # beside the cells' directories (gather reads directories only)
+    dirs = [str(i) for i in range(len(cells_))] if dirs is None else list(dirs)
+    cells_file.write_text(json.dumps({"cells": [c.overrides for c in cells_], "dirs": dirs,
                                       "groups": [settling_read(c.overrides) for c in cells_]}))
     # a job writes what the stage reads back (indicators.json, sim.json) and its config; a cell's channels are
     # in the result cache (the job directories go with the next sweep), unless fixed asks for them
@@ -132,21 +134,21 @@ def run_cells(cells_: list[Cell], fixed, launcher, n_jobs, figures, sweep_dir: P
     if launcher == "joblib":
         cmd.append(f"hydra.launcher.n_jobs={n_jobs}")
     env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""))
-    log = sweep_dir.parent / f"{sweep_dir.name}.log"
+    log = sweep_dir / ".sweep.log"
     proc = None
     try:  # a Ctrl-C at any point, even while the sweep starts, ends the sweep (its own session does not get it)
         with open(log, "w") as err:
             proc = subprocess.Popen(cmd, cwd=os.getcwd(), env=env, stdout=subprocess.DEVNULL, stderr=err,
                                     start_new_session=True)
             while proc.poll() is None:
-                progress.show(base + _finished(sweep_dir.parent))
+                progress.show(base + _finished(sweep_dir, dirs))
                 time.sleep(0.5)
     except KeyboardInterrupt:
         raise Interrupted() from None
     finally:
         if proc is not None:
             _end(proc)
-    progress.show(base + _finished(sweep_dir.parent))
+    progress.show(base + _finished(sweep_dir, dirs))
     if proc.returncode != 0:
         lines = [ln for ln in log.read_text().splitlines() if ln.strip()]
         fail(f"matrix error: the sweep failed (exit {proc.returncode}): {lines[-1] if lines else 'no message'} "
