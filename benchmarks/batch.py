@@ -63,7 +63,8 @@ def floor(stage: str, args: list[str]) -> tuple[float, int]:
 
     spent, count = [0.0], [0]
 
-    def run_cells(cells_, fixed, launcher, n_jobs, figures, sweep_dir, progress, base=0, chunk_size=None):
+    def run_cells(cells_, fixed, launcher, n_jobs, figures, sweep_dir, progress, base=0, chunk_size=None,
+                  dirs=None):
         keep = [f"output.{k}=false" for k in ("channels", "isomme")]
         t0 = time.perf_counter()
         got = []
@@ -74,7 +75,7 @@ def floor(stage: str, args: list[str]) -> tuple[float, int]:
         spent[0] += time.perf_counter() - t0
         count[0] += len(cells_)
         for i, (c, ind) in enumerate(got):  # what gather reads (not timed: the floor is the runs)
-            out = sweep_dir / str(i)
+            out = sweep_dir / (dirs[i] if dirs else str(i))
             (out / ".hydra").mkdir(parents=True, exist_ok=True)
             (out / ".hydra" / "overrides.yaml").write_text(OmegaConf.to_yaml(OmegaConf.create(
                 [*keep, *fixed, *c.overrides])))
