@@ -5,13 +5,14 @@
 
 wall: the whole stage command (`python -m pipeline.<stage>`, process start included) on an empty result cache and
 output folder. floor: the same stage in this process with its sweeps replaced by the same cells composed once each
-(Hydra's compose) and run one after another through the result cache from cold (so cells that share a settled
-state share it here too); the floor is the time of those runs, not of the stage's own work around them. workers:
-the joblib workers of the sweep (n_jobs; -1: every core; trends takes the matrix's, every core). Trends at its default 32 points (512 cells), the matrix
-with its out-of-reach twin (32 cells), the sensitivity at its default Morris sample, or at Sobol's base sample N
-with --sobol-n (method.name=sobol method.n=N). --before DIR: the stage's wall with the code of another checkout
-as well (the same cells, its own empty cache), for a before/after on one day. Writes outputs/benchmarks/batch.json. Not a test: timings depend
-on the machine and its load (other processes sharing the cores slow the wall more than the floor).
+(Hydra's compose) and run one after another through the result cache from cold (so cells that share a settled state
+share it here too); the floor is the time of those runs, not of the stage's own work around them. workers: the
+joblib workers of the sweep (n_jobs; -1: every core; trends takes the matrix's, every core). Trends at its default
+32 points (512 cells), the matrix with its out-of-reach twin (32 cells), the sensitivity at its default Morris
+sample, or at Sobol's base sample N with --sobol-n (method.name=sobol method.n=N). --before DIR: the stage's wall
+with the code of another checkout as well (the same cells, its own empty cache), for a before/after on one day.
+Writes outputs/benchmarks/batch.json. Not a test: timings depend on the machine and its load (other processes
+sharing the cores slow the wall more than the floor).
 """
 from __future__ import annotations
 

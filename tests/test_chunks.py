@@ -76,7 +76,8 @@ def test_chunks_hold_every_cell_once_and_keep_a_settled_state_together():
             assert all(len({groups[i] for i in c} & {groups[j] for j in d}) == 0
                        for a, c in enumerate(chunks) for d in chunks[a + 1:])
     assert settling_read(["d_x=far", "design.d_x.distance=0.1", "pulse.duration=0.1", "+pulse.scale=0.9",
-                          "solver.duration=0.2", "k_joint=soft", "solver.dt=1e-5"]) == ["k_joint=soft", "solver.dt=1e-5"]
+                          "solver.duration=0.2", "k_joint=soft", "solver.dt=1e-5"]) == ["k_joint=soft",
+                                                                                         "solver.dt=1e-5"]
 
 
 def test_the_chunk_size_follows_the_cells_and_the_workers():
@@ -143,7 +144,8 @@ def app(tmp_path):
 def _sweep(app, cells, *more, launcher="joblib"):
     (app / "cells.json").write_text(json.dumps(cells))
     sweep_dir = app / "sweep"
-    cmd = [sys.executable, str(app / "app.py"), "-m", "hydra/sweeper=cells", f"hydra.sweeper.cells_file={app / 'cells.json'}",
+    cmd = [sys.executable, str(app / "app.py"), "-m", "hydra/sweeper=cells",
+           f"hydra.sweeper.cells_file={app / 'cells.json'}",
            f"hydra.sweep.dir={sweep_dir}", f"hydra/launcher={launcher}", "y=7", *more]
     p = subprocess.run(cmd, cwd=app, env=dict(os.environ, PYTHONPATH=str(ROOT)), capture_output=True, text=True,
                        timeout=300)

@@ -62,7 +62,8 @@ def end_interrupted(label: str, out: Path):
 
 def _finished(sweep_dir: Path, dirs: list[str]) -> int:
     """The cells of the sweep with a result file (indicators.json, or failed.json for a failed cell)."""
-    return sum(1 for d in dirs if (sweep_dir / d / "indicators.json").is_file() or (sweep_dir / d / "failed.json").is_file())
+    return sum(1 for d in dirs if (sweep_dir / d / "indicators.json").is_file()
+               or (sweep_dir / d / "failed.json").is_file())
 
 
 def _end(proc) -> None:
