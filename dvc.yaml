@@ -37,6 +37,7 @@ stages:
     deps:
       - pipeline/identify.py
       - pipeline/runs
+      - hydra_plugins                  # the cells sweeper: the sweeps' chunk jobs
       - pipeline/study
       - models
       - conf/config.yaml
@@ -68,6 +69,9 @@ stages:
   validate_neck:
     cmd: python -m pipeline.validate_neck
     deps:
+      - pipeline/document/glossary.py
+      - pipeline/document/study_figures.py   # its figures drawn for print, in the reader's names
+      - pipeline/study/design.py
       - pipeline/validate_neck.py
       - pipeline/runs                  # the mini-sled's runs go through the result cache
       - outputs/sled_inputs.json       # the sled model's code and config (stage sled_inputs)
@@ -104,6 +108,9 @@ stages:
   validate_sled:
     cmd: python -m pipeline.validate_sled
     deps:
+      - pipeline/document/glossary.py
+      - pipeline/document/study_figures.py   # its figures drawn for print, in the reader's names
+      - pipeline/study/design.py
       - pipeline/validate_sled.py
       - pipeline/runs
       - pipeline/study/iso18571.py   # the ISO/TS 18571 rating of one seatback model against the other
@@ -135,6 +142,7 @@ stages:
     deps:
       - pipeline/matrix.py
       - pipeline/runs
+      - hydra_plugins                  # the cells sweeper: the sweeps' chunk jobs
       - pipeline/study
       - pipeline/simulate.py
       - outputs/sled_inputs.json       # the sled model's code and config (stage sled_inputs)
@@ -201,6 +209,7 @@ stages:
       - pipeline/trends.py
       - pipeline/study
       - pipeline/runs
+      - hydra_plugins                  # the cells sweeper: the sweeps' chunk jobs
       - outputs/sled_inputs.json       # the sled model's code and config (stage sled_inputs)
       - outputs/matrix/table1.csv      # the model's matrix at its configured values
       - reference/paper_table1.csv
@@ -237,9 +246,12 @@ stages:
     # -S conf/sensitivity.yaml:method.n=512` (see the README for its time).
     cmd: python -m pipeline.sensitivity optimise=true
     deps:
+      - pipeline/document/glossary.py
+      - pipeline/document/study_figures.py   # its figures drawn for print, in the reader's names
       - pipeline/sensitivity.py
       - pipeline/study
       - pipeline/runs
+      - hydra_plugins                  # the cells sweeper: the sweeps' chunk jobs
       - outputs/sled_inputs.json       # the sled model's code and config (stage sled_inputs)
       - conf/space
       - conf/ratings

@@ -212,4 +212,6 @@ def test_every_dvc_stage_depends_on_the_pipeline_modules_it_imports():
             covered = any(f == Path(d) or Path(d) in f.parents for d in deps)
             if m.startswith("pipeline.") and not m.startswith("pipeline.frame") and not covered:
                 missing.append(f"{name}: {f}")
+        if "pipeline.runs.sweep" in reached and "hydra_plugins" not in deps:  # its chunk jobs run the sweeper's code
+            missing.append(f"{name}: hydra_plugins (the cells sweeper, which Hydra finds, not an import)")
     assert missing == []
