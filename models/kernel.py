@@ -235,7 +235,7 @@ def contact_geometry(F, I, W):
         stx[j], stz[j], snx[j], snz[j] = etx, etz, enx, enz
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _works(q, Mx, event, prev_row, F, I, S, W, REC):
     """The works of the step that just ended (the pulse's inertial field on the centre of mass, the controllers'
     torques on the joints), the close of the sample it recorded (this step's velocities), and the works' restart
@@ -255,7 +255,7 @@ def _works(q, Mx, event, prev_row, F, I, S, W, REC):
         ss[SS_WP], ss[SS_WC], ss[SS_HAS_E0] = 0.0, 0.0, 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _laws(q, F, I, S, W):
     """Every tabulated law of the step at its input (its joint's value, or its pair's penetration), with its
     hysteresis: inputs and loads into W, the largest deflections into S."""
@@ -271,7 +271,7 @@ def _laws(q, F, I, S, W):
         law_f[kk] = f
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _joint_torques(q, qd, tau, F, I, S, W):
     """tau of the joints' own controllers: the laws' loads on their joints, the neck's damping (more beyond its
     range of motion), the limbs' springs, the recliner (elastic, perfectly plastic, elastic unloading) and the
@@ -312,7 +312,7 @@ def _joint_torques(q, qd, tau, F, I, S, W):
         tau[j] -= slide_c[kk] * qd[j]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _contact_forces(h, F, I, S, W):
     """Every pair's force (its normal law with damping faded in over `ramp`, stick-slip friction), into W; the
     tangential springs' stretch into S. Returns E_PENETRATION when a pair has passed through its surface (the
@@ -375,7 +375,7 @@ def _contact_forces(h, F, I, S, W):
     return OK
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _first_contact(k, F, I, S, W):
     """The time of the head's first contact with the headrest, once the pulse has started."""
     ss, m = blk(S, I, B_SSCAL), blk(I, I, B_ISCAL)[IS_M]
