@@ -125,33 +125,36 @@ def headline(eff: pd.DataFrame, points: int, failed: int, robust: float) -> dict
 
 
 def _figure(eff: pd.DataFrame, path: Path) -> None:
+    """Every main effect over the points, a panel per criterion (the reader's names and units), drawn at the
+    report's print width: PNG (the stage's overview, DVC's plot) and SVG and PDF beside it (text as text)."""
+    from models.indicators import UNITS
+    from pipeline.document import glossary
+    from pipeline.document import study_figures as sf
+
     plt = pyplot()
-
     factors = list(FACTORS)
-    fig, axes = plt.subplots(1, len(CRITERIA), figsize=(12, 4.0), sharey=True)
-    for ax, c in zip(axes, CRITERIA):
-        d = eff[eff["criterion"] == c].set_index("factor").loc[factors]
-        y = np.arange(len(factors))
-        ax.hlines(y, d["p05"], d["p95"], color="0.55", lw=5, alpha=0.6, label="5-95 % of the points")
-        ax.plot(d["median"], y, "|", color="k", ms=12, label="median")
-        ax.plot(d["model"], y, "o", color="C0", label="model (configured)")
-        ax.plot(d["study"], y, "*", color="C3", ms=11, label="study")
-        ax.axvline(0.0, color="k", lw=0.8)
-        ax.set_title(TITLES.get(c, c), fontsize=10)
-        ax.grid(alpha=0.3, axis="x")
-    axes[0].set_yticks(np.arange(len(factors)), [FACTOR_LABELS.get(f, f) for f in factors], fontsize=10)
-    axes[0].invert_yaxis()
-    fig.legend(*axes[0].get_legend_handles_labels(), loc="lower center", ncol=4, fontsize=9, frameon=False)
-    fig.supxlabel("main effect: mean at the high level (stiff, far) minus mean at the low level", fontsize=9,
-                  y=0.09)
-    fig.tight_layout(rect=(0, 0.1, 1, 1))
-    fig.savefig(path, dpi=130)
-    plt.close(fig)
+    with plt.rc_context(sf.STYLE):
+        fig, axes = plt.subplots(1, len(CRITERIA), figsize=(sf.WIDTH_IN, 2.3), sharey=True)
+        fig.subplots_adjust(left=0.1, right=0.99, bottom=0.33, top=0.9, wspace=0.18)
+        for ax, c in zip(axes, CRITERIA):
+            d = eff[eff["criterion"] == c].set_index("factor").loc[factors]
+            y = np.arange(len(factors))
+            ax.hlines(y, d["p05"], d["p95"], color="0.55", lw=4, alpha=0.6, label="5-95 % of the points")
+            ax.plot(d["median"], y, "|", color="k", ms=9, label="median")
+            ax.plot(d["model"], y, "o", color="#1f5fa8", ms=3.5, label="model (configured)")
+            ax.plot(d["study"], y, "*", color="#c8611d", ms=6, label="study")
+            ax.axvline(0.0, color="k", lw=0.6)
+            ax.set_title(f"{glossary.indicator(c, 'sentence')} ({UNITS[c]})", pad=3)
+            ax.grid(alpha=0.3, axis="x", lw=0.5)
+        axes[0].set_yticks(np.arange(len(factors)), [glossary.factor(f) for f in factors])
+        axes[0].invert_yaxis()
+        fig.legend(*axes[0].get_legend_handles_labels(), loc="lower center", ncol=4, frameon=False,
+                   borderaxespad=0.2)
+        fig.text(0.545, 0.12, "main effect: mean at the high level (stiff, far) minus mean at the low level",
+                 ha="center")
+        fig.savefig(path, dpi=150)
+    sf.save(fig, path.with_suffix(""))
 
-
-TITLES = {"head_angle": "Head angle (deg)", "my_inf": "My-inf, C7/T1 (N m)", "fx_inf": "Fx-inf, C7/T1 (N)",
-          "my_sup": "My-sup, OC (N m)", "fx_sup": "Fx-sup, OC (N)"}
-FACTOR_LABELS = {"k_joint": "K-joint", "d_x": "D-x", "k_lower": "K-lower", "k_upper": "K-upper"}
 
 
 # ----------------------------------------------------------------------------- the stage

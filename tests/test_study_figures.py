@@ -400,3 +400,28 @@ def test_the_stages_rig_and_sled_figures_are_printable(tmp_path):
     vs._sled_print({"global": run, "advanced": run}, 15.0, tmp_path / "sled")
     words = _check_printable(tmp_path / "sled.svg", tmp_path / "sled.pdf", ["time from pulse start (ms)"])
     assert "global seatback model" in words
+
+
+def test_the_trends_and_the_surface_figures_are_printable(tmp_path):
+    """The appendix's trends figure (pipeline/trends.py) and the response surface's cross-validation figure
+    (pipeline/study/gsa_figures.py) drawn for print: vector, text as text at 7 pt or more, the reader's names and
+    the report's units (ms, g), no internal name; the surface's values scaled with their unit."""
+    from types import SimpleNamespace
+
+    from models.indicators import STUDY_KEYS
+    from pipeline import trends
+    from pipeline.study import gsa_figures
+    from pipeline.study.design import FACTORS
+
+    rows = [{"criterion": c, "factor": f, "p05": -1.0, "p95": 2.0, "median": 0.5, "model": 0.7, "study": 1.0}
+            for c in STUDY_KEYS for f in FACTORS]
+    trends._figure(pd.DataFrame(rows), tmp_path / "trends.png")
+    _check_printable(tmp_path / "trends.svg", tmp_path / "trends.pdf", ["My-inf (N m)", "K-joint", "median"])
+    outs = ["head_angle", "nic", "t1_ax_max", "headrest_contact_start"]
+    pts = {o: (np.array([0.01, 0.02, 0.03]), np.array([0.011, 0.02, 0.028])) for o in outs}
+    pts["t1_ax_max"] = (np.array([9.80665, 19.6133]), np.array([9.80665, 19.6133]))
+    surface = SimpleNamespace(cv_points=pts, cv=pd.DataFrame({"output": outs, "q2": 0.9, "err95": 0.1}))
+    gsa_figures.fig_surface(surface, outs, tmp_path / "surface.png")
+    words = _check_printable(tmp_path / "surface.svg", tmp_path / "surface.pdf", ["Q2 0.90, g", "Q2 0.90, ms",
+                                                                                 "NIC", "sled run"])
+    assert "m/s^2" not in words

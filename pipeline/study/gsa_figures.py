@@ -84,30 +84,47 @@ def fig_interactions(idx: pd.DataFrame, names, outputs, path: Path) -> None:
     plt.close(fig)
 
 
+# an output's SI unit -> (factor, the unit the report shows); "1" and "" are shown without a unit
+SHOWN_UNITS = {"s": (1e3, "ms"), "m/s^2": (1 / 9.80665, "g"), "m^2/s^2": (1.0, "m²/s²"), "1": (1.0, "")}
+
+
 def fig_surface(surface: gsa.Surface, outputs, path: Path) -> None:
+    """Each output's cross-validated prediction against its sled run, four panels a row at the report's print
+    width (the reader's names, SI units as the runs give them): PNG (the stage's overview) and SVG and PDF beside
+    it (text as text)."""
+    from models import criteria
+    from models.indicators import UNITS
+    from pipeline.document import glossary
+    from pipeline.document import study_figures as sf
+
     plt = pyplot()
     outs = [o for o in outputs if o in surface.cv_points]
     n = max(len(outs), 1)
-    cols = min(5, n)
+    cols = min(4, n)
     rows = math.ceil(n / cols)
-    fig, axes = plt.subplots(rows, cols, figsize=(3.0 * cols, 2.9 * rows), squeeze=False)
     cv = surface.cv.set_index("output")
-    for k, o in enumerate(outs):
-        ax = axes[k // cols, k % cols]
-        v, p = surface.cv_points[o]
-        ax.scatter(v, p, s=8, alpha=0.7)
-        lim = [min(v.min(), p.min()), max(v.max(), p.max())]
-        ax.plot(lim, lim, "k:", lw=0.8)
-        ax.set_title(f"{o}: Q2 {cv.loc[o, 'q2']:.2f}, err95 {cv.loc[o, 'err95']:.3g}", fontsize=8)
-        ax.set_xlabel("simulated", fontsize=7)
-        ax.set_ylabel("cross-validated prediction", fontsize=7)
-        ax.tick_params(labelsize=7)
-    for k in range(len(outs), rows * cols):
-        axes[k // cols, k % cols].axis("off")
-    fig.suptitle("Response surface: each point predicted by the surface fitted without its fold", fontsize=10)
-    fig.tight_layout()
-    fig.savefig(path, dpi=90)
-    plt.close(fig)
+    with plt.rc_context(sf.STYLE):
+        h = 1.9 * rows + 0.2
+        fig, axes = plt.subplots(rows, cols, figsize=(sf.WIDTH_IN, h), squeeze=False)
+        fig.subplots_adjust(left=0.095, right=0.985, bottom=0.4 / h, top=1 - 0.38 / h, wspace=0.42, hspace=0.75)
+        for k, o in enumerate(outs):
+            ax = axes[k // cols, k % cols]
+            unit = {**criteria.UNITS, **UNITS}.get(o, "")
+            f, unit = SHOWN_UNITS.get(unit, (1.0, unit))  # the report's units (ms, g)
+            v, p = (np.asarray(a, float) * f for a in surface.cv_points[o])
+            ax.scatter(v, p, s=5, alpha=0.7, color="#1f5fa8", linewidths=0)
+            lim = [min(v.min(), p.min()), max(v.max(), p.max())]
+            ax.plot(lim, lim, "k:", lw=0.6)
+            ax.set_title(f"{glossary.output(o)}\nQ2 {cv.loc[o, 'q2']:.2f}" + (f", {unit}" if unit else ""), pad=3)
+            ax.grid(alpha=0.3, lw=0.5)
+            if k % cols == 0:
+                ax.set_ylabel("cross-validated prediction")
+            if k // cols == rows - 1 or k + cols >= len(outs):
+                ax.set_xlabel("sled run")
+        for k in range(len(outs), rows * cols):
+            axes[k // cols, k % cols].axis("off")
+        fig.savefig(path, dpi=110)
+    sf.save(fig, path.with_suffix(""))
 
 
 def design_map(res, space: Space, a: str, b: str, at_unit: np.ndarray, grid: int, path: Path,
