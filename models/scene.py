@@ -62,10 +62,11 @@ def scene_of(cfg) -> "Scene":
     scene runs any number of times: a run steps copies of its arrays). A run's Result carries its scene."""
     import json
 
-    from omegaconf import OmegaConf
+    from omegaconf import DictConfig, OmegaConf
 
-    try:
-        key = json.dumps(OmegaConf.to_container(OmegaConf.create(cfg), resolve=True), sort_keys=True, default=str)
+    try:  # a DictConfig's plain values directly (copying it into a new one first cost 60 ms a run)
+        plain = OmegaConf.to_container(cfg if isinstance(cfg, DictConfig) else OmegaConf.create(cfg), resolve=True)
+        key = json.dumps(plain, sort_keys=True, default=str)
     except Exception:  # noqa: BLE001  (a config OmegaConf cannot take as a whole: its own scene)
         return Scene(cfg)
     if not (_LAST and _LAST[0][0] == key):
