@@ -206,6 +206,8 @@ stages:
     # cache (32 points: 512 sled runs, about four minutes on two cores); nothing is fitted.
     cmd: python -m pipeline.trends
     deps:
+      - pipeline/document/glossary.py
+      - pipeline/document/study_figures.py   # its figure drawn for print, in the reader's names
       - pipeline/trends.py
       - pipeline/study
       - pipeline/runs
@@ -246,6 +248,7 @@ stages:
     # -S conf/sensitivity.yaml:method.n=512` (see the README for its time).
     cmd: python -m pipeline.sensitivity optimise=true
     deps:
+      - pipeline/document/gsa_figures.py     # its figures
       - pipeline/document/glossary.py
       - pipeline/document/study_figures.py   # its figures drawn for print, in the reader's names
       - pipeline/sensitivity.py

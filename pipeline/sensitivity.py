@@ -50,7 +50,7 @@ from pipeline.frame.messages import Refusal, warn
 from pipeline.frame.output import atomic_output
 from pipeline.study import gsa, gsa_compare
 from pipeline.study.evaluators import FunctionEvaluator, Parameters, SledEvaluator, load_function
-from pipeline.study.gsa_figures import design_map, fig_indices, fig_interactions, fig_surface
+from pipeline.document.gsa_figures import design_map, fig_indices, fig_interactions, fig_surface
 from pipeline.study.space import Space
 
 ROOT = Path(__file__).resolve().parents[1]

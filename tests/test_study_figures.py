@@ -349,11 +349,11 @@ def test_the_sensitivity_indices_are_one_printable_panel_signed_by_the_mean_effe
 
 
 def test_the_sensitivity_design_map_is_printed_with_the_criteria_closest_to_their_limits(tmp_path):
-    """The sensitivity stage's design map for print (pipeline/study/gsa_figures.py print_map): four panels at most,
+    """The sensitivity stage's design map for print (pipeline/document/gsa_figures.py print_map): four panels at most,
     the reader's names, text as text at 7 pt or more; its criteria the three that come closest to their limits."""
     from models.ratings import load_limits
     from pipeline.study import gsa
-    from pipeline.study.gsa_figures import design_map
+    from pipeline.document.gsa_figures import design_map
     from pipeline.study.space import Space
 
     space = Space({"headrest_distance": {"bounds": [0.005, 0.12], "unit": "m"},
@@ -404,13 +404,13 @@ def test_the_stages_rig_and_sled_figures_are_printable(tmp_path):
 
 def test_the_trends_and_the_surface_figures_are_printable(tmp_path):
     """The appendix's trends figure (pipeline/trends.py) and the response surface's cross-validation figure
-    (pipeline/study/gsa_figures.py) drawn for print: vector, text as text at 7 pt or more, the reader's names and
+    (pipeline/document/gsa_figures.py) drawn for print: vector, text as text at 7 pt or more, the reader's names and
     the report's units (ms, g), no internal name; the surface's values scaled with their unit."""
     from types import SimpleNamespace
 
     from models.indicators import STUDY_KEYS
     from pipeline import trends
-    from pipeline.study import gsa_figures
+    from pipeline.document import gsa_figures
     from pipeline.study.design import FACTORS
 
     rows = [{"criterion": c, "factor": f, "p05": -1.0, "p95": 2.0, "median": 0.5, "model": 0.7, "study": 1.0}

@@ -28,7 +28,7 @@ from hydra.core.plugins import Plugins
 from hydra.plugins.sweeper import Sweeper
 from omegaconf import open_dict
 
-PLAN = ".chunks.json"  # in the sweep directory: every cell's overrides and the chunks (cell indices)
+from hydra_plugins.cells_sweeper.chunk import PLAN, ChunkTask
 
 
 @dataclass
@@ -113,8 +113,6 @@ class CellsSweeper(Sweeper):
         self.config, self.hydra_context, self.task_function = config, hydra_context, task_function
 
     def sweep(self, arguments):
-        from hydra_plugins.cells_sweeper.chunk import ChunkTask
-
         if self.chunk_size < 0:
             raise ValueError(f"hydra.sweeper.chunk_size = {self.chunk_size}: must be 0 (from the number of cells "
                              "and workers) or a whole number of cells a job")

@@ -1,7 +1,7 @@
 """A chunk job of the cells sweeper: several cells in one process, each as a job of its own would run.
 
 `ChunkTask(task)` is the task function the launcher runs for a chunk (job number N: the chunk N of the sweep's
-plan, cells_sweeper.PLAN). For each of its cells it makes the cell's configuration (`Composer`: Hydra composes
+plan, PLAN in the sweep directory). For each of its cells it makes the cell's configuration (`Composer`: Hydra composes
 once per distinct set of config group choices; the cell's value overrides are then applied with Hydra's own
 override code, in the order Hydra applies them, so the config equals Hydra's composition of the same overrides),
 points Hydra's runtime record at the cell's directory `<sweep dir>/<its dir>` (its output_dir, its task
@@ -19,6 +19,7 @@ from pathlib import Path
 
 from omegaconf import OmegaConf, open_dict, read_write
 
+PLAN = ".chunks.json"  # in the sweep directory: every cell's overrides and the chunks (cell indices)
 _BASES: dict = {}  # the compositions of this process, by config name and overrides (a worker runs many chunks)
 
 
@@ -93,8 +94,6 @@ class ChunkTask:
 
     def __call__(self, cfg) -> dict:
         from hydra.core.hydra_config import HydraConfig
-
-        from hydra_plugins.cells_sweeper.cells_sweeper import PLAN
 
         hc = HydraConfig.instance().cfg.hydra  # the chunk job's record (read-only; each cell's set below)
         sweep_dir = Path(hc.sweep.dir)
