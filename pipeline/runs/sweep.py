@@ -152,7 +152,7 @@ def run_cells(cells_: list[Cell], fixed, launcher, n_jobs, figures, sweep_dir: P
     progress.show(base + _finished(sweep_dir, dirs))
     if proc.returncode != 0:
         lines = [ln for ln in log.read_text().splitlines() if ln.strip()]
-        fail(f"matrix error: the sweep failed (exit {proc.returncode}): {lines[-1] if lines else 'no message'} "
+        fail(f"{progress.label} error: the sweep failed (exit {proc.returncode}): {lines[-1] if lines else 'no message'} "
              f"(log: {log})", code=1)
 
 
