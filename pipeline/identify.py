@@ -41,6 +41,7 @@ from omegaconf import DictConfig, OmegaConf
 
 import models.schema  # noqa: F401  (registers the structured configs the cells compose)
 from models.indicators import STUDY_KEYS as CRITERIA
+from pipeline.frame import runlog
 from pipeline.frame.app import pyplot, stage
 from pipeline.frame.messages import Refusal
 from pipeline.frame.output import atomic_output
@@ -207,7 +208,7 @@ def identify(cfg: DictConfig) -> None:
                "objective": j_best, "improved": improved, "evaluations": len(evals), "parameters": fitted,
                "bounds_hit": bounds_hit, "near_bounds": near_bounds, "scores": scores,
                "scores_start": halves_scored(start_full, table1, table2, fit_cells, held),
-               "rigs_pass": rigs_ok, "rigs": rig_rows, "written": False, "seconds": time.time() - t0}
+               "rigs_pass": rigs_ok, "rigs": rig_rows, "written": False}
     write = bool(cfg.write) and improved and rigs_ok
     with atomic_output(out) as tmp:
         evals.to_csv(tmp / "evaluations.csv", index=False, float_format="%.6g")
@@ -228,6 +229,7 @@ def identify(cfg: DictConfig) -> None:
         print(f"identify: {cfg.write_to} left as it was: {why}", file=sys.stderr)
     elif write:
         print(f"identify: fitted values written to {cfg.write_to}")
+    runlog.write("identify", out, seconds=round(time.time() - t0, 1))  # not in the outputs: dvc.yaml
     print(f"-> {out / 'metrics.json'} ({time.time() - t0:.0f} s)")
 
 

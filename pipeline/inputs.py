@@ -1,5 +1,5 @@
 """The digest of a DVC stage's dependencies: `python -m pipeline.inputs STAGE OUT` writes OUT, a JSON list of
-every file under STAGE's deps in dvc.yaml with its SHA-256 (Python caches left out).
+every file under STAGE's deps in dvc.yaml with its SHA-256 (Python caches left out; pipeline/frame/digest.py).
 
 dvc.yaml cannot splice one list of dependencies into several stages (its templating interpolates strings only,
 YAML has no list concatenation), so the sled model's inputs, shared by the stages that run it, are the deps of
@@ -8,32 +8,13 @@ of the files does, so DVC reruns them exactly as if each listed every file.
 """
 from __future__ import annotations
 
-import hashlib
 import json
 import sys
 from pathlib import Path
 
-import yaml
+from pipeline.frame.digest import ROOT, digest
 
-ROOT = Path(__file__).resolve().parents[1]
-SKIP = ("__pycache__",)
-
-
-def files(dep: str) -> list[Path]:
-    p = ROOT / dep
-    if p.is_file():
-        return [p]
-    return sorted(f for f in p.rglob("*") if f.is_file() and not any(s in f.parts for s in SKIP)
-                  and f.suffix != ".pyc")
-
-
-def digest(stage: str) -> list[dict]:
-    deps = yaml.safe_load((ROOT / "dvc.yaml").read_text())["stages"][stage]["deps"]
-    out = []
-    for dep in deps:
-        for f in files(dep):
-            out.append({"path": f.relative_to(ROOT).as_posix(), "sha256": hashlib.sha256(f.read_bytes()).hexdigest()})
-    return out
+__all__ = ["ROOT", "digest", "main"]
 
 
 def main(argv: list[str]) -> None:

@@ -26,15 +26,17 @@ reported without the study's comparison, and the report says so.
 from __future__ import annotations
 
 import tempfile
+import time
 from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
 import models.schema  # noqa: F401  (registers the structured configs the composition needs)
 from pipeline.document.model import Document
+from pipeline.frame import runlog
 from pipeline.frame.app import stage
 from pipeline.frame.output import atomic_output
-from pipeline.sections.assemble import build
+from pipeline.sections.assemble import build, git_state
 from pipeline.sections.context import ReportError, load_matrix
 from pipeline.study.design import REFERENCE as STUDY_TABLES
 
@@ -81,8 +83,11 @@ def check(cfg, ctx) -> None:
 
 @stage("report", check=check)
 def main(rc: DictConfig) -> None:
+    t0 = time.time()
     out = Path(rc.output_dir)
     make(rc, out)
+    commit, dirty = git_state()  # when and from which commit: the run log, not the report (its bytes: its inputs)
+    runlog.write("report", out, seconds=round(time.time() - t0, 1), commit=commit, uncommitted_changes=dirty)
     print(f"-> {out / 'report.html'}, {out / 'report.pdf'}")
 
 

@@ -44,6 +44,7 @@ from omegaconf import DictConfig, ListConfig, OmegaConf
 
 import models.schema  # noqa: F401  (registers the structured configs the points compose)
 from models.indicators import STUDY_KEYS
+from pipeline.frame import runlog
 from pipeline.frame.app import stage
 from pipeline.frame.checks import check_choice, check_n_jobs, check_option, check_overrides, check_sim
 from pipeline.frame.messages import Refusal, warn
@@ -403,7 +404,7 @@ def headline(m: dict) -> dict:
     """The few numbers of metrics.json (dvc metrics show, dvc exp show): the size of the study, the surface's
     worst cross-validated Q2, the runs meeting the limits, the optimum against its sled run; the rest
     (rankings, every output's Q2, the maps, the optimum's values) is in details.json."""
-    out = {k: m[k] for k in ("method", "n", "points", "runs_computed", "failed", "seconds") if k in m}
+    out = {k: m[k] for k in ("method", "n", "points", "failed") if k in m}
     out["surface_q2_min"] = m["surface"]["q2_min"]
     if "limits" in m:
         out["points_meeting_limits"] = m["limits"]["points_meeting_all"]
@@ -465,10 +466,7 @@ def _metrics(cfg, ev, space, res, outputs, rating) -> dict:
     metrics = {"method": m.name, "n": int(m.n), "parameters": space.names,
                "bounds": {nm: [float(a), float(b), u] for nm, a, b, u in zip(space.names, space.lo, space.hi,
                                                                                space.units)},
-               "points": int(len(res["x"])),
-               "runs_computed": int(ev.computed), "failed": len(res["failed"])}
-    if isinstance(ev, SledEvaluator):
-        metrics["from_cache"] = int(ev.from_cache)
+               "points": int(len(res["x"])), "failed": len(res["failed"])}
     top = res["rankings"][res["rankings"]["rank"] == 1] if len(res["rankings"]) else pd.DataFrame()
     metrics["most_influential"] = {r.output: {"parameter": r.parameter, key: round(float(getattr(r, key)), 6),
                                               "conf": round(float(getattr(r, f"{key}_conf")), 6)}
@@ -554,10 +552,13 @@ def main(cfg: DictConfig) -> None:
         (() if m.name == "sobol" and m.second_order else ("interactions.png",))
     with atomic_output(out, remove=stale) as tmp:
         _write(cfg, res, pp.space, outputs, rating, metrics, tmp)
-        metrics["seconds"] = round(time.time() - t0, 1)
         (tmp / "details.json").write_text(json.dumps(metrics, indent=1))
         (tmp / "metrics.json").write_text(json.dumps(headline(metrics), indent=1))
     shutil.rmtree(runs_dir(out), ignore_errors=True)
+    # what the run took and how much the result cache gave: the run log, not the tracked outputs (their bytes
+    # depend on their inputs only, dvc.yaml)
+    runlog.write("sensitivity", out, seconds=round(time.time() - t0, 1), runs_computed=int(ev.computed),
+                 **({"from_cache": int(ev.from_cache)} if isinstance(ev, SledEvaluator) else {}))
     _say(cfg, res, ev, metrics, out, t_write, time.time() - t0)
     if res["failed"]:  # as the matrix: the outputs are written, the stage says which points failed and exits 1
         for f in res["failed"]:

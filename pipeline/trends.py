@@ -34,6 +34,7 @@ from omegaconf import DictConfig, OmegaConf
 
 import models.schema  # noqa: F401  (registers the structured configs the cells compose)
 from models.indicators import STUDY_KEYS as CRITERIA
+from pipeline.frame import runlog
 from pipeline.frame.app import pyplot, stage
 from pipeline.frame.checks import check_overrides, check_sim
 from pipeline.frame.messages import Refusal
@@ -239,8 +240,7 @@ def main(cfg: DictConfig) -> None:
                           for n, k, a, b, lg, u in zip(space.names, space.keys, space.lo, space.hi, space.log,
                                                        space.units)},
                "sample": {"method": "latin", "points": int(cfg.points), "seed": int(cfg.seed)},
-               "model_table": str(cfg.model_table), **m, "effects_table": eff.to_dict("records"),
-               "seconds": time.time() - t0}
+               "model_table": str(cfg.model_table), **m, "effects_table": eff.to_dict("records")}
     with atomic_output(out) as tmp:
         samples.to_csv(tmp / "samples.csv", index=False, float_format="%.6g")
         eff.to_csv(tmp / "effects.csv", index=False, float_format="%.6g")
@@ -252,7 +252,9 @@ def main(cfg: DictConfig) -> None:
     print(f"trends: {m['robust_signs']} of 20 effect signs robust (at {cfg.robust:.0%} of {len(samples) - n_failed} "
           f"points), {m['robust_and_as_study']} of them the study's; the study's sign reached at some point for "
           f"{m['study_sign_reached_somewhere']}, at half the points or more for {m['study_sign_at_half_or_more']}")
-    print(f"-> {out / 'metrics.json'} ({time.time() - t0:.0f} s)")
+    wall = time.time() - t0  # in the run log, not the tracked outputs (their bytes depend on their inputs only)
+    runlog.write("trends", out, seconds=round(wall, 1), points=len(pts), failed=n_failed)
+    print(f"-> {out / 'metrics.json'} ({wall:.0f} s)")
 
 
 if __name__ == "__main__":

@@ -321,7 +321,7 @@ def test_the_pdf_has_contents_bookmarks_page_numbers_and_a_running_header(study)
         assert " ".join(title.split()) in " ".join(doc[page - 1].get_text().split()), title
     for page in doc[1:]:
         text = page.get_text()
-        assert f"page {page.number + 1} of {len(doc)}" in text and "Rear-impact seat study ·" in text
+        assert f"page {page.number + 1} of {len(doc)}" in text and "Rear-impact seat study" in text
 
 
 def test_the_study_s_own_table_reproduces_its_four_conclusions(study):
@@ -530,7 +530,7 @@ def test_the_assumptions_appendix_is_generated_from_the_yaml(study):
         assert a.reasoning in appendix, (a.file, a.key)
     assert "conf/k_lower/soft.yaml" in appendix and "calibration record" not in appendix
     provenance = page[page.index('id="sec-provenance"'):]
-    assert all(r.value in provenance for r in records) and "Uncommitted changes" in provenance
+    assert all(r.value in provenance for r in records) and "Code and config" in provenance and "Uncommitted" not in provenance
 
 
 @pytest.mark.parametrize("case", ["missing matrix", "incomplete matrix", "unwritable output_dir", "broken json"])

@@ -17,6 +17,7 @@ import yaml
 from conftest import CONF, ROOT
 from omegaconf import OmegaConf
 
+from pipeline.frame import runlog
 from pipeline.study import gsa
 from pipeline.study.evaluators import FunctionEvaluator
 from pipeline.study.space import Space
@@ -73,7 +74,9 @@ def test_ishigami_indices_through_the_stage(ishigami):
     rank = pd.read_csv(out / "rankings.csv")
     assert list(rank.sort_values("rank")["parameter"]) == ["x1", "x2", "x3"]  # by ST
     m = json.loads((out / "details.json").read_text())
-    assert m["points"] == 1024 * 8 and m["runs_computed"] == 1024 * 8 + 1  # the optimum's check is one more
+    log = runlog.read("sensitivity", out)  # the counts go to the run log: the tracked outputs hold no counts
+    assert m["points"] == 1024 * 8 and log["runs_computed"] == 1024 * 8 + 1  # the optimum's check is one more
+    assert "runs_computed" not in m and "seconds" not in m and log["seconds"] > 0
     cv = pd.read_csv(out / "surface.csv").set_index("output")
     assert cv.loc["y", "q2"] > 0.5 and cv.loc["y", "err95"] > 0  # the surface's error is reported
     for fig in ("indices", "surface", "interactions"):  # interactions: the S2 of a Sobol study
@@ -280,14 +283,17 @@ def test_rerun_computes_nothing_and_a_larger_n_runs_only_its_new_points(tmp_path
         f"output_dir={out}", f"extra=[{SHORT},'cache.dir={cache}']", f"hydra.run.dir={tmp_path / 'h'}"]
     p = _cli(args + ["method.n=2"])
     m1 = json.loads((out / "details.json").read_text())
+    m1.update(runlog.read("sensitivity", out))  # what the run computed and found cached: its run log
     first = pd.read_csv(out / "samples.csv")
     assert m1["points"] == 6 and m1["runs_computed"] == len(set(map(tuple, first[["d", "dv"]].to_numpy())))
     assert m1["failed"] == 0
     assert f"sensitivity: {m1['runs_computed']}/{m1['runs_computed']} cells done" in p.stderr
     assert {"my_inf", "nic", "nkm", "rebound_velocity", "t1_ax_max", "headrest_contact_start", "fx_sup",
             "head_angle"} <= set(first.columns)  # every indicator and criterion of the runs
+    details = (out / "details.json").read_bytes()
     _cli(args + ["method.n=2"])
-    m2 = json.loads((out / "details.json").read_text())
+    assert (out / "details.json").read_bytes() == details  # a rerun from the cache writes the same bytes
+    m2 = runlog.read("sensitivity", out)
     assert m2["runs_computed"] == 0 and m2["from_cache"] == m1["runs_computed"]
     pd.testing.assert_frame_equal(first, pd.read_csv(out / "samples.csv"))
     # Morris trajectories nest: n = 5 holds the first two, and runs only its points the cache does not hold
@@ -296,7 +302,7 @@ def test_rerun_computes_nothing_and_a_larger_n_runs_only_its_new_points(tmp_path
     old, new = (set(map(tuple, gsa.sample(space, "morris", n, 1))) for n in (2, 5))
     assert old <= new and len(new - old) > 0
     _cli(args + ["method.n=5"])
-    m3 = json.loads((out / "details.json").read_text())
+    m3 = {**json.loads((out / "details.json").read_text()), **runlog.read("sensitivity", out)}
     assert m3["points"] == 15 and m3["runs_computed"] == len(new - old) and m3["from_cache"] == len(old)
     assert not (tmp_path / ".sens.runs").exists()  # the sweep's job directories are removed
 
@@ -314,7 +320,7 @@ def test_sled_confidence_intervals_shrink_as_n_grows(tmp_path):
         _cli(args + [f"method.n={n}"])
         idx = pd.read_csv(out / "indices.csv")
         width[n] = float(idx[idx["index"].isin(["S1", "ST"])]["conf"].mean())
-        m = json.loads((out / "details.json").read_text())
+        m = runlog.read("sensitivity", out)
     space = Space(SMALL_SPACE)  # (with two parameters, Saltelli's AB_1 and BA_2 are one point)
     small, big = (set(map(tuple, gsa.sample(space, "sobol", n, 1))) for n in (4, 8))
     assert small <= big and m["from_cache"] == len(small) and m["runs_computed"] == len(big - small)

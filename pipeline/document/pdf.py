@@ -151,7 +151,8 @@ class _Doc(BaseDocTemplate):
     def __init__(self, path, doc: Document, **kw):
         super().__init__(str(path), pagesize=A4, leftMargin=MARGIN_L, rightMargin=MARGIN_R, topMargin=MARGIN_T,
                          bottomMargin=MARGIN_B, title=doc.title, author="whiplash-seat-study",
-                         subject=doc.subtitle, **kw)
+                         subject=doc.subtitle, invariant=1, **kw)  # invariant: no creation date, no random
+        # document id; the same content gives the same bytes (dvc.yaml's head comment)
         self.model, self.section, self.page_first, self.layout_pass, self._carried = doc, "", None, 0, ""
         frame = Frame(MARGIN_L, MARGIN_B, TEXT_W, TEXT_H, id="text", leftPadding=0, rightPadding=0, topPadding=0,
                       bottomPadding=0)

@@ -2,7 +2,6 @@
 built in `ORDER` (pipeline/sections/__init__.py)."""
 from __future__ import annotations
 
-import datetime
 import hashlib
 import importlib
 import pkgutil
@@ -103,17 +102,14 @@ def build(rc: DictConfig, figdir: Path) -> Document:
     built = {s.id: _built(s, ctx) for s in sorted(order, key=lambda s: (s.front, s.last))}
     front = next((built[s.id] for s in order if s.front), None)
     sections = [built[s.id] for s in order if not s.front and built[s.id] is not None]
-    commit, dirty = ctx.git
-    date = datetime.date.today().isoformat()
     appendix = next((f"Appendix {chr(65 + i)}" for i, s in enumerate(x for x in sections if x.appendix)
                      if s.id == "assumptions"), "an appendix")
     prov = next((f"Appendix {chr(65 + i)}" for i, s in enumerate(x for x in sections if x.appendix)
                  if s.id == "provenance"), "the provenance appendix")
-    # the commit and whether it had uncommitted changes are in the provenance appendix, not on the body's pages
+    # no date, commit or host: the report's bytes depend on its inputs only (dvc.yaml's head comment); the code's
+    # digest is in the provenance appendix, a run's date and commit in its run log (pipeline/frame/runlog.py)
     doc = Document("Rear-impact seat study: neck loads against seat design",
-                   f"Generated on {date} from the stage outputs{' of uncommitted code' if dirty else ''} (what it was "
-                   f"built from: {prov}). Values marked as assumptions are this project's choices, not the study's "
-                   f"data ({appendix}).",
-                   f"Rear-impact seat study · {date}", front, sections,
-                   meta={"date": date, "commit": commit, "dirty": dirty})
+                   f"Generated from the stage outputs (what it was built from: {prov}). Values marked as "
+                   f"assumptions are this project's choices, not the study's data ({appendix}).",
+                   "Rear-impact seat study", front, sections)
     return doc.finish()

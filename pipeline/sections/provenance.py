@@ -1,22 +1,21 @@
 """Appendix: what the report was built from; built after the other sections (it lists what they read)."""
 from __future__ import annotations
 
-import datetime
 import hashlib
-import os
 import platform
 
 import pandas as pd
 from omegaconf import OmegaConf
 
 from pipeline.document.model import Col, Paragraph, Table
+from pipeline.frame.digest import summary
 from pipeline.sections import section
 from pipeline.sections.context import Context
 from pipeline.sections.identify import fitted_values
 
 
-@section("provenance", "Provenance", appendix=True, last=True, about="what this report was built from: the code version, "
-         "the configuration, the packages, the machine, the input files, and the necks' calibration and tuning "
+@section("provenance", "Provenance", appendix=True, last=True, about="what this report was built from: its code and "
+         "config's digest, the configuration, the packages, the input files, and the necks' calibration and tuning "
          "records")
 def provenance_section(ctx: Context) -> list:
     from importlib.metadata import PackageNotFoundError, version
@@ -29,15 +28,18 @@ def provenance_section(ctx: Context) -> list:
             pk.append(f"{p} {version(p)}")
         except PackageNotFoundError:
             pass
-    commit, dirty = ctx.git
-    items = [("Date", datetime.datetime.now().astimezone().isoformat(timespec="seconds")),
-             ("Commit", commit), ("Uncommitted changes", "yes" if dirty else "no"),
+    # what the report was made from, never when, where or from which commit: its bytes depend on its inputs
+    # only (dvc.yaml's head comment), so two engineers' reports of the same inputs are the same file. The date,
+    # host and commit of a run are in its run log (outputs/.runlog/report.json, pipeline/frame/runlog.py).
+    code = summary("report", skip=("outputs/",))  # (the stage outputs read: their own table below)
+    items = [("Code and config", f"sha256 {code[0][:16]} of the {code[1]} code and config files the report stage "
+              "depends on (dvc.yaml; each file's hash is in dvc.lock)" if code else "unknown (no dvc.yaml beside "
+              "the code)"),
              ("Matrix configuration", " ".join(ctx.overrides) or "the defaults"),
              ("Identified inputs", ", ".join(f"{k} = {v:.3g}" for k, v in fitted_values(ctx).items()) or "none"),
              ("Configuration hash", "sha256 " + hashlib.sha256(cfg_yaml.encode()).hexdigest()[:16]
               + " (the resolved configuration of the matrix's base run)"),
-             ("Python", platform.python_version()), ("Packages", ", ".join(pk)),
-             ("Machine", f"{platform.node()}: {platform.platform()}, {os.cpu_count()} cores")]
+             ("Python", platform.python_version()), ("Packages", ", ".join(pk))]
     prov = pd.DataFrame(items, columns=["item", "value"])
     inputs = pd.DataFrame([{"file": str(p), "sha": h[:16]} for p, h in sorted(ctx.read.items(), key=lambda x: str(x[0]))])
     recs = pd.DataFrame([{"file": f"conf/{r.file} ({r.name})", "key": r.key, "value": r.value} for r in ctx.records])

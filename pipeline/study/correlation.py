@@ -271,7 +271,8 @@ def overlay(test, channels, ratings, path: Path, start=None) -> None:
     n = len(rated)
     cols = min(n, 2)
     rows = -(-n // cols)
-    with plt.rc_context({"font.size": 7.5, "svg.fonttype": "none"}):  # drawn at its printed size: text >= 7 pt
+    # (a fixed salt and no date: the SVG's bytes depend on its content only, as a tracked output's must, dvc.yaml)
+    with plt.rc_context({"font.size": 7.5, "svg.fonttype": "none", "svg.hashsalt": "correlate"}):  # drawn at its printed size: text >= 7 pt
         fig, axes = plt.subplots(rows, cols, figsize=(6.7, 1.9 * rows + 0.5), squeeze=False)
         by = ratings.set_index("channel")
         for ax, name in zip(axes.flat, rated):
@@ -282,7 +283,7 @@ def overlay(test, channels, ratings, path: Path, start=None) -> None:
         fig.suptitle(f"{test.name}: test and model, ISO/TS 18571 corridors about the test", fontsize=8.5)
         fig.tight_layout()
         fig.savefig(path, dpi=150)
-        fig.savefig(Path(path).with_suffix(".svg"))
+        fig.savefig(Path(path).with_suffix(".svg"), metadata={"Date": None})
     plt.close(fig)
 
 
