@@ -1,8 +1,26 @@
 # The whole study: `dvc repro` rebuilds exactly what changed; `dvc metrics show`, `dvc plots show` (into
 # outputs/dvc_plots, .dvc/config), `dvc exp run -S conf/matrix.yaml:design.k_joint=[stiff]`, `dvc exp show`.
-# Outputs are reproducible, so DVC does not cache them (cache: false; the runs themselves are cached by
-# pipeline/runs/cache.py under outputs/cache), except the metrics files: outputs/ is not in git, and dvc exp show reads
-# an experiment's metrics from DVC's cache. Metrics files hold the headline numbers; the detail is in the tables.
+# Metrics files hold the headline numbers; the detail is in the tables.
+#
+# Shared through DVC (issue 39, README "Sharing results"): dvc.lock is committed, and every output is in DVC's
+# cache (the default `cache: true`), so `dvc push` carries a whole study to the remote (.dvc/config: `local`, a
+# folder) and a clone's `dvc pull` gets it instead of rerunning it; `dvc status` then says whether the pulled
+# results are of the clone's code and config. The runs themselves are cached too, by pipeline/runs/cache.py under
+# outputs/cache (that cache is not pushed: see the README on sharing it). The exceptions are identify's outputs,
+# checked into git (frozen, cache: false).
+# A lock's hash means "made from these inputs" only if an output's bytes depend on its inputs alone: no output
+# holds a date, a host, a commit or its uncommitted-changes flag, an elapsed time or a count of cache hits. Those
+# go to the terminal and to an untracked run log, outputs/.runlog/<stage>.json (pipeline/frame/runlog.py); the
+# report's provenance gives the digest of its code and config instead (pipeline/frame/digest.py), its PDF is
+# written in ReportLab's invariant mode (no creation date, no random id), its SVG with a fixed id salt.
+# Machine-dependent outputs: on one machine and one installed environment, none (a `dvc repro -f` on an empty
+# result cache gives the pulled bytes: tests/test_dvc_share.py). Across machines every output may be: numba
+# compiles the step for the host's CPU (its vector and fused multiply-add instructions round differently in the
+# last bits, which a sled run's integration carries on), and the PNG figures are rasterised by the installed
+# matplotlib and FreeType. So a result pulled from another machine stands as that machine made it; `dvc status`
+# on the puller's side still checks it against the inputs, which is what a shared lock promises.
+# Not outputs: the ISO-MME sets of single runs (outputs/runs/<time>/isomme, pipeline.simulate) carry the run's
+# timestamp, as ISO-MME asks; no stage here writes or tracks them.
 vars:
   - conf/correlate_tests.yaml   # the sled tests the correlate stage rates (empty by default)
 stages:
@@ -12,6 +30,7 @@ stages:
     cmd: python -m pipeline.inputs sled_inputs outputs/sled_inputs.json
     deps:
       - pipeline/inputs.py
+      - pipeline/frame/digest.py
       - models
       - conf/config.yaml
       - conf/occupant
@@ -25,8 +44,7 @@ stages:
       - conf/k_upper
       - conf/identified
     outs:
-      - outputs/sled_inputs.json:
-          cache: false
+      - outputs/sled_inputs.json
 
   identify:
     # Inputs the study does not publish, fitted on one half fraction of its matrix and tested on the other
@@ -84,26 +102,17 @@ stages:
           - hybrid3_certification
           - minisled
     outs:
-      - outputs/validation/neck/table.csv:
-          cache: false
-      - outputs/validation/neck/details.json:
-          cache: false
-      - outputs/validation/neck/minisled.csv:
-          cache: false
+      - outputs/validation/neck/table.csv
+      - outputs/validation/neck/details.json
+      - outputs/validation/neck/minisled.csv
     metrics:
-      - outputs/validation/neck/metrics.json:
-          cache: true   # in DVC's cache, so that dvc exp show has every experiment's metrics
+      - outputs/validation/neck/metrics.json
     plots:
-      - outputs/validation/neck/mertz.png:
-          cache: false
-      - outputs/validation/neck/tarriere.png:
-          cache: false
-      - outputs/validation/neck/pendulum.png:
-          cache: false
-      - outputs/validation/neck/minisled.png:
-          cache: false
-      - outputs/validation/neck/minisled_separation.png:
-          cache: false
+      - outputs/validation/neck/mertz.png
+      - outputs/validation/neck/tarriere.png
+      - outputs/validation/neck/pendulum.png
+      - outputs/validation/neck/minisled.png
+      - outputs/validation/neck/minisled_separation.png
 
   validate_sled:
     cmd: python -m pipeline.validate_sled
@@ -122,20 +131,14 @@ stages:
           - fixed
           - rigs
     outs:
-      - outputs/validation/sled/components.csv:
-          cache: false
-      - outputs/validation/sled/sled_comparison.csv:
-          cache: false
+      - outputs/validation/sled/components.csv
+      - outputs/validation/sled/sled_comparison.csv
     metrics:
-      - outputs/validation/sled/metrics.json:
-          cache: true   # in DVC's cache, so that dvc exp show has every experiment's metrics
+      - outputs/validation/sled/metrics.json
     plots:
-      - outputs/validation/sled/components.png:
-          cache: false
-      - outputs/validation/sled/sled_15kmh.png:
-          cache: false
-      - outputs/validation/sled/sled_10kmh.png:
-          cache: false
+      - outputs/validation/sled/components.png
+      - outputs/validation/sled/sled_15kmh.png
+      - outputs/validation/sled/sled_10kmh.png
 
   matrix:
     cmd: python -m pipeline.matrix
@@ -155,26 +158,17 @@ stages:
           - launcher
           - out_of_reach
     outs:
-      - outputs/matrix/table1.csv:
-          cache: false
-      - outputs/matrix/comparison.csv:
-          cache: false
-      - outputs/matrix/main_effects.csv:
-          cache: false
-      - outputs/matrix/histories.csv:   # a few channels of every cell at 1 ms, for the report
-          cache: false
-      - outputs/matrix/out_of_reach.csv:  # the same cells with the headrest out of the head's reach
-          cache: false
-      - outputs/matrix/neck_histories.csv:   # head-torso angle and neck loads of every cell at 1 ms
-          cache: false
-      - outputs/matrix/poses.json:   # every cell's geometry at three instants, for the report's side view
-          cache: false
+      - outputs/matrix/table1.csv
+      - outputs/matrix/comparison.csv
+      - outputs/matrix/main_effects.csv
+      - outputs/matrix/histories.csv   # a few channels of every cell at 1 ms, for the report
+      - outputs/matrix/out_of_reach.csv  # the same cells with the headrest out of the head's reach
+      - outputs/matrix/neck_histories.csv   # head-torso angle and neck loads of every cell at 1 ms
+      - outputs/matrix/poses.json   # every cell's geometry at three instants, for the report's side view
     metrics:
-      - outputs/matrix/metrics.json:
-          cache: true   # in DVC's cache, so that dvc exp show has every experiment's metrics
+      - outputs/matrix/metrics.json
     plots:
-      - outputs/matrix/comparison.png:
-          cache: false
+      - outputs/matrix/comparison.png
 
   anova:
     cmd: python -m pipeline.anova matrix=outputs/matrix/table1.csv output_dir=outputs/anova
@@ -185,20 +179,14 @@ stages:
       - conf/anova.yaml
       - outputs/matrix/table1.csv
     outs:
-      - outputs/anova/effects.csv:
-          cache: false
-      - outputs/anova/significance.csv:
-          cache: false
-      - outputs/anova/anova_tables.csv:
-          cache: false
+      - outputs/anova/effects.csv
+      - outputs/anova/significance.csv
+      - outputs/anova/anova_tables.csv
     metrics:
-      - outputs/anova/metrics.json:
-          cache: true   # in DVC's cache, so that dvc exp show has every experiment's metrics
+      - outputs/anova/metrics.json
     plots:
-      - outputs/anova/main_effects.png:
-          cache: false
-      - outputs/anova/interactions.png:
-          cache: false
+      - outputs/anova/main_effects.png
+      - outputs/anova/interactions.png
 
   trends:
     # How far the matrix's design trends depend on the inputs the study does not publish (pipeline/trends.py):
@@ -226,20 +214,14 @@ stages:
           - seed
           - robust
     outs:
-      - outputs/trends/samples.csv:
-          cache: false
-      - outputs/trends/effects.csv:
-          cache: false
-      - outputs/trends/drivers.csv:
-          cache: false
-      - outputs/trends/details.json:
-          cache: false
+      - outputs/trends/samples.csv
+      - outputs/trends/effects.csv
+      - outputs/trends/drivers.csv
+      - outputs/trends/details.json
     metrics:
-      - outputs/trends/metrics.json:
-          cache: true   # in DVC's cache, so that dvc exp show has every experiment's metrics
+      - outputs/trends/metrics.json
     plots:
-      - outputs/trends/trends.png:
-          cache: false
+      - outputs/trends/trends.png
 
   sensitivity:
     # Morris screening of six seat and pulse parameters over their ranges (conf/sensitivity.yaml, conf/space),
@@ -272,30 +254,19 @@ stages:
           - indicators
           - compare
     outs:
-      - outputs/sensitivity/samples.csv:
-          cache: false
-      - outputs/sensitivity/details.json:
-          cache: false
-      - outputs/sensitivity/indices.csv:
-          cache: false
-      - outputs/sensitivity/rankings.csv:
-          cache: false
-      - outputs/sensitivity/surface.csv:
-          cache: false
-      - outputs/sensitivity/optimum.csv:
-          cache: false
-      - outputs/sensitivity/breakdown.csv:
-          cache: false
-      - outputs/sensitivity/maps:
-          cache: false
+      - outputs/sensitivity/samples.csv
+      - outputs/sensitivity/details.json
+      - outputs/sensitivity/indices.csv
+      - outputs/sensitivity/rankings.csv
+      - outputs/sensitivity/surface.csv
+      - outputs/sensitivity/optimum.csv
+      - outputs/sensitivity/breakdown.csv
+      - outputs/sensitivity/maps
     metrics:
-      - outputs/sensitivity/metrics.json:
-          cache: true   # in DVC's cache, so that dvc exp show has every experiment's metrics
+      - outputs/sensitivity/metrics.json
     plots:
-      - outputs/sensitivity/indices.png:
-          cache: false
-      - outputs/sensitivity/surface.png:
-          cache: false
+      - outputs/sensitivity/indices.png
+      - outputs/sensitivity/surface.png
 
   correlate:
     # The model against the sled tests a team lists in conf/correlate_tests.yaml (name -> ISO-MME test set), one
@@ -314,15 +285,11 @@ stages:
         - conf/correlate.yaml
         - ${item}
       outs:
-        - outputs/correlate/${key}/ratings.csv:
-            cache: false
-        - outputs/correlate/${key}/overlay.png:
-            cache: false
-        - outputs/correlate/${key}/overlay.svg:
-            cache: false
+        - outputs/correlate/${key}/ratings.csv
+        - outputs/correlate/${key}/overlay.png
+        - outputs/correlate/${key}/overlay.svg
       metrics:
-        - outputs/correlate/${key}/metrics.json:
-            cache: true
+        - outputs/correlate/${key}/metrics.json
 
   report:
     # It also reads outputs/correlate/<test> of every test conf/correlate_tests.yaml lists (a section and a first-page
@@ -332,6 +299,7 @@ stages:
     deps:
       - conf/correlate_tests.yaml
       - pipeline/report.py
+      - pipeline/frame/digest.py        # the provenance's digest of the report's code and config
       - pipeline/sections               # one module per section (ORDER, the assembler)
       - pipeline/study
       - pipeline/runs/cells.py   # the design's cells (study.design)
@@ -370,7 +338,5 @@ stages:
           - rating_severity
           - vector_stage_figures
     outs:
-      - outputs/report/report.html:
-          cache: false
-      - outputs/report/report.pdf:
-          cache: false
+      - outputs/report/report.html
+      - outputs/report/report.pdf

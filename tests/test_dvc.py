@@ -26,7 +26,11 @@ def test_stages_commands_and_dependencies_exist():
             if not d.startswith("outputs/"):
                 assert (ROOT / d).exists(), (name, d)
         assert st.get("outs"), name
-        assert all(next(iter(o.values()))["cache"] is False for o in st["outs"])
+        # every output in DVC's cache, so that a push carries it (dvc.yaml), but the frozen identification's,
+        # checked into git
+        for o in st["outs"] + st.get("metrics", []) + st.get("plots", []):
+            path, opts = (o, {}) if isinstance(o, str) else next(iter(o.items()))
+            assert (opts or {}).get("cache", True) or (st.get("frozen") and path.startswith("conf/")), (name, path)
 
 
 @pytest.mark.skipif(not shutil.which("dvc"), reason="dvc not installed")
@@ -54,7 +58,7 @@ def test_the_sled_inputs_are_listed_once_and_plots_go_under_outputs():
     assert "out_dir = outputs/dvc_plots" in config
 
 
-def test_the_digest_changes_with_a_file_and_not_with_python_caches(tmp_path, monkeypatch):
+def test_the_digest_changes_with_a_file_and_not_with_python_caches(tmp_path):
     from pipeline import inputs
 
     before = inputs.digest("sled_inputs")
@@ -63,13 +67,12 @@ def test_the_digest_changes_with_a_file_and_not_with_python_caches(tmp_path, mon
     real = inputs.ROOT
     copy = tmp_path / "repo"
     shutil.copytree(real, copy, ignore=shutil.ignore_patterns(".venv", "outputs", ".git", ".dvc"))
-    monkeypatch.setattr(inputs, "ROOT", copy)
-    assert inputs.digest("sled_inputs") == before
+    assert inputs.digest("sled_inputs", copy) == before
     (copy / "models" / "__pycache__").mkdir(exist_ok=True)
     (copy / "models" / "__pycache__" / "x.cpython-311.pyc").write_bytes(b"changes on every import")
-    assert inputs.digest("sled_inputs") == before
+    assert inputs.digest("sled_inputs", copy) == before
     (copy / "conf" / "k_joint" / "soft.yaml").write_text((copy / "conf" / "k_joint" / "soft.yaml").read_text() + "#\n")
-    assert inputs.digest("sled_inputs") != before
+    assert inputs.digest("sled_inputs", copy) != before
 
 
 def _reuse_compiled_kernel(repo):
