@@ -7,6 +7,12 @@ and a comment does not. joblib writes each entry atomically (temp file
 then rename), so two processes computing the same cell at once leave one valid entry; an entry that no longer
 loads is recomputed by joblib, and one that loads but fails its checksum is recomputed here. Settled states are
 cached beside the results and shared by runs that differ only in what the settling does not read (_simulate).
+
+Sharing: `cache.dir` may be on a file system several machines share (the atomic writes above make concurrent
+writers safe). Its entries are pickles, which joblib loads: whoever can write into the directory can run code in
+the process of everyone who reads it, so a shared cache is to be trusted as shared code is. Results are shared
+across people through DVC's remote instead (dvc.yaml, README "Sharing results"): plain output files, checked by
+their hashes; this cache is never pushed.
 """
 from __future__ import annotations
 
