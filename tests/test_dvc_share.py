@@ -106,11 +106,11 @@ def test_the_default_remote_is_a_folder_the_readme_names():
 
 
 # ----------------------------------------------------------------------------- two clones and a folder remote
-# The short study: the matrix's two cells of 20 ms (every factor but D-x held), its variance analysis; the stages
-# upstream of both (the sled model's digest) come along. The whole study at CI's smaller samples takes some ten
+# The short study: the matrix's sixteen cells (the variance analysis needs the whole 2^4 design) of 30 ms, some
+# 35 s on an empty result cache, and its variance analysis; the stage upstream of both (the sled model's digest)
+# comes along. The whole study at CI's smaller samples takes some ten
 # minutes, twice (run and recompute) more than a test may; the report's determinism is checked by CI's study run.
-SHORT = ["design.k_joint=[stiff]", "design.k_lower=[stiff]", "design.k_upper=[stiff]",
-         "extra=['solver.duration=0.02']"]
+SHORT = ["extra=['solver.duration=0.03']"]
 TARGET = "anova"
 CHAIN = {"sled_inputs", "matrix", "anova"}
 
@@ -174,6 +174,6 @@ def test_push_pull_status_and_recompute_on_two_clones(tmp_path):
     assert "up to date" in _dvc(["status", "--with-deps", TARGET], b, env_b)
 
     matrix = b / "conf" / "matrix.yaml"
-    matrix.write_text(matrix.read_text().replace("solver.duration=0.02", "solver.duration=0.03"))
+    matrix.write_text(matrix.read_text().replace("solver.duration=0.03", "solver.duration=0.04"))
     out = _dvc(["repro", TARGET], b, env_b)
     assert _ran(out) == {"matrix", "anova"}, out[-2000:]
