@@ -13,11 +13,12 @@
 # go to the terminal and to an untracked run log, outputs/.runlog/<stage>.json (pipeline/frame/runlog.py); the
 # report's provenance gives the digest of its code and config instead (pipeline/frame/digest.py), its PDF is
 # written in ReportLab's invariant mode (no creation date, no random id), its SVG with a fixed id salt.
-# Machine-dependent outputs: on one machine and one installed environment, none (a `dvc repro -f` on an empty
-# result cache gives the pulled bytes: tests/test_dvc_share.py). Across machines every output may be: numba
-# compiles the step for the host's CPU (its vector and fused multiply-add instructions round differently in the
-# last bits, which a sled run's integration carries on), and the PNG figures are rasterised by the installed
-# matplotlib and FreeType. So a result pulled from another machine stands as that machine made it; `dvc status`
+# Machine-dependent outputs: on one machine and one installed environment, none (tests/test_dvc_share.py: the
+# matrix and its analysis recomputed on an empty result cache give the pulled bytes; every stage rebuilt with
+# `dvc repro -f -s` gave its locked bytes, 2026-12-25; CI rebuilds the report). Across machines every output may
+# be: numba compiles the step for the host's CPU (its vector and fused multiply-add instructions round differently
+# in the last bits, which a sled run's integration carries on), and the PNG figures are rasterised by the
+# installed matplotlib and FreeType. So a result pulled from another machine stands as that machine made it; `dvc status`
 # on the puller's side still checks it against the inputs, which is what a shared lock promises.
 # Not outputs: the ISO-MME sets of single runs (outputs/runs/<time>/isomme, pipeline.simulate) carry the run's
 # timestamp, as ISO-MME asks; no stage here writes or tracks them.
