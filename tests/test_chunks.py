@@ -62,6 +62,13 @@ def test_cells_of_one_group_choice_are_composed_once(monkeypatch):
             for d in ("near", "far"):
                 composer(FIXED + [f"d_x={d}", f"headrest.contact.mu={mu}"])
     assert len(chunk._BASES) == 2
+    with initialize_config_dir(config_dir=CONF, version_base="1.3"):  # another chunk of the sweep, same worker
+        for n in (1, 2):
+            other = Composer("config", [f"hydra.sweep.subdir='.chunk{n}'"], GlobalHydra.instance().config_loader())
+            assert _plain(other(FIXED + ["d_x=far"])) == _plain(compose("config", overrides=FIXED + ["d_x=far"]))
+        assert len(chunk._BASES) == 2  # its own directory is the hydra node's, not the cell's config
+        Composer("config", ["hydra.job.chdir=true"], GlobalHydra.instance().config_loader())(FIXED + ["d_x=far"])
+        assert len(chunk._BASES) == 3  # a sweep-wide hydra override does tell compositions apart
 
 
 def test_chunks_hold_every_cell_once_and_keep_a_settled_state_together():

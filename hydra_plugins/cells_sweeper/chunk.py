@@ -23,6 +23,16 @@ PLAN = ".chunks.json"  # in the sweep directory: every cell's overrides and the 
 _BASES: dict = {}  # the compositions of this process, by config name and overrides (a worker runs many chunks)
 
 
+# Hydra overrides a chunk job has of its own (the sweeper gives each its `hydra.sweep.subdir`): they set where the
+# job writes, in the hydra node, which a composition here drops; so they do not tell compositions apart, and a
+# worker that runs many chunks of the sweep composes each set of group choices once, not once a chunk.
+PER_JOB = ("hydra.sweep.subdir", "hydra.job.num", "hydra.job.id")
+
+
+def _sweep_wide(hydra_overrides) -> tuple:
+    return tuple(o for o in hydra_overrides if str(o).partition("=")[0].lstrip("+~") not in PER_JOB)
+
+
 class Composer:
     """A cell's task config from its overrides: Hydra composes the config groups' choices (and any hydra.*
     override) once per distinct set, with every value override before them (the sweep's arguments); the
@@ -51,7 +61,7 @@ class Composer:
     def base(self, overrides: list[str]):
         from hydra.types import RunMode
 
-        key = (self.config_name, tuple(self.hydra_overrides), tuple(overrides))
+        key = (self.config_name, _sweep_wide(self.hydra_overrides), tuple(overrides))
         if key not in _BASES:
             cfg = self.loader.load_configuration(config_name=self.config_name,
                                                  overrides=self.hydra_overrides + list(overrides),
