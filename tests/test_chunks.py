@@ -224,3 +224,21 @@ def test_a_bad_chunk_size_is_refused_with_one_line(tmp_path, value):
     lines = [ln for ln in p.stderr.splitlines() if ln.strip()]
     assert p.returncode == 2 and len(lines) == 1 and "chunk_size" in lines[0], p.stderr
     assert not (tmp_path / "m").exists()
+
+
+def test_a_failed_sweep_is_told_by_its_cause_not_by_a_warning_after_it():
+    from pipeline.runs.sweep import cause
+
+    log = textwrap.dedent("""\
+        [2026-12-24 10:00:00,000][HYDRA] Joblib.Parallel(n_jobs=2,backend=loky) is launching 4 jobs
+        Traceback (most recent call last):
+          File "chunk.py", line 1, in <module>
+        joblib.externals.loky.process_executor.TerminatedWorkerError: A worker process was killed (SIGKILL)
+        /usr/lib/python3.11/multiprocessing/resource_tracker.py:254: UserWarning: leaked semaphore objects
+          warnings.warn('resource_tracker: There appear to be %d '
+        """)
+    assert cause(log).startswith("joblib.externals.loky.process_executor.TerminatedWorkerError: A worker")
+    assert cause("config error: solver.dt = 0: accepted range (0, 1e-3] s\nUserWarning: x\n") \
+        .startswith("config error: solver.dt")
+    assert cause("[2026-12-24 10:00:00,000][HYDRA][INFO] - launching\nkilled\nDeprecationWarning: y\n") == "killed"
+    assert cause("") == "no message"

@@ -9,6 +9,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -151,9 +152,23 @@ def run_cells(cells_: list[Cell], fixed, launcher, n_jobs, figures, sweep_dir: P
             _end(proc)
     progress.show(base + _finished(sweep_dir, dirs))
     if proc.returncode != 0:
-        lines = [ln for ln in log.read_text().splitlines() if ln.strip()]
-        fail(f"{progress.label} error: the sweep failed (exit {proc.returncode}): {lines[-1] if lines else 'no message'} "
+        fail(f"{progress.label} error: the sweep failed (exit {proc.returncode}): {cause(log.read_text())} "
              f"(log: {log})", code=1)
+
+
+_RAISED = re.compile(r"^(?:[A-Za-z_][\w.]*\.)?[A-Z]\w*(?:Error|Exception|Exit|Interrupt)\b")  # `ValueError: ...`
+_NOISE = re.compile(r"warning|^\[[^]]*\]\[[^]]*\]\[(?:INFO|DEBUG|WARNING)\]", re.IGNORECASE)
+
+
+def cause(log: str) -> str:
+    """The line of a failed sweep's log that says why: the last exception raised (a traceback's last line) or
+    the last `... error: ...` line; else the last line that is not a warning or a log record of the launcher."""
+    lines = [ln.strip() for ln in log.splitlines() if ln.strip()]
+    for ln in reversed(lines):
+        if _RAISED.match(ln) or re.match(r"^[\w ]*error: ", ln):
+            return ln
+    quiet = [ln for ln in lines if not _NOISE.search(ln)]
+    return (quiet or lines or ["no message"])[-1]
 
 
 def gather(sweep_dir: Path, design, index: dict | None = None, fixed=(), partial=False) -> tuple[dict, list]:
