@@ -1,7 +1,7 @@
 """Benchmark: batch efficiency of the sweep stages, floor / (wall x workers), measured in one run.
 
     python benchmarks/batch.py [--stages trends,matrix,sensitivity] [--points 32] [--n-jobs 2] [--sobol-n N]
-                               [--before DIR]
+                               [--before DIR] [--no-floor]
 
 wall: the whole stage command (`python -m pipeline.<stage>`, process start included) on an empty result cache and
 output folder. floor: the same stage in this process with its sweeps replaced by the same cells composed once each
@@ -9,8 +9,10 @@ output folder. floor: the same stage in this process with its sweeps replaced by
 share it here too); the floor is the time of those runs, not of the stage's own work around them. workers: the
 joblib workers of the sweep (n_jobs; -1: every core; trends takes the matrix's, every core). Trends at its default
 32 points (512 cells), the matrix with its out-of-reach twin (32 cells), the sensitivity at its default Morris
-sample, or at Sobol's base sample N with --sobol-n (method.name=sobol method.n=N). --before DIR: the stage's wall
-with the code of another checkout as well (the same cells, its own empty cache), for a before/after on one day.
+sample, or at Sobol's base sample N with --sobol-n (method.name=sobol method.n=N). cpu: the CPU seconds of the
+wall's command and of the workers it waited for (less disturbed than the wall by other processes on the cores).
+--before DIR: the stage's wall with the code of another checkout as well (the same cells, its own empty cache), for
+a before/after on one day; --no-floor: the walls only (no efficiency).
 Writes outputs/benchmarks/batch.json. Not a test: timings depend on the machine and its load (other processes
 sharing the cores slow the wall more than the floor).
 """
@@ -18,6 +20,7 @@ from __future__ import annotations
 
 import json
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -28,6 +31,7 @@ from _common import show, write  # noqa: E402  (benchmarks/, the script's own fo
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
+CPU: dict = {}  # CPU seconds (user + system) of a wall's command and every process it waited for, by stage and code
 
 
 def stage_args(stage: str, tmp: Path, tag: str, a) -> list[str]:
@@ -43,11 +47,13 @@ def wall(stage: str, args: list[str], tmp: Path, root: Path = ROOT) -> float:
     """The stage command's wall time, with the code of `root` (another checkout: the same stage before a change)."""
     cmd = [sys.executable, "-m", f"pipeline.{stage}", *args, f"hydra.run.dir={tmp / 'hydra' / stage}"]
     env = dict(os.environ, PYTHONPATH=str(root) + os.pathsep + os.environ.get("PYTHONPATH", ""))
-    t0 = time.perf_counter()
+    r0, t0 = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
     p = subprocess.run(cmd, cwd=root, env=env, capture_output=True, text=True)
     dt = time.perf_counter() - t0
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
     if p.returncode != 0:
         sys.exit(f"{' '.join(cmd)}\n{p.stderr[-3000:]}")
+    CPU[(stage, str(root))] = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
     return dt
 
 
@@ -113,10 +119,12 @@ def main(argv):
         tmp = Path(d)
         for stage in stages:
             w = wall(stage, stage_args(stage, tmp, "wall", a), tmp)
-            f, n = floor(stage, stage_args(stage, tmp, "floor", a))
+            f, n = floor(stage, stage_args(stage, tmp, "floor", a)) if "--no-floor" not in argv else (float("nan"), 0)
             if before is not None:
                 wb = wall(stage, stage_args(stage, tmp, "before", a), tmp, before)
-                res.update({f"{stage}_wall_before_s": wb, f"{stage}_efficiency_before": f / (wb * workers)})
+                res.update({f"{stage}_wall_before_s": wb, f"{stage}_efficiency_before": f / (wb * workers),
+                            f"{stage}_cpu_before_s": CPU[(stage, str(before))]})
+            res[f"{stage}_cpu_s"] = CPU[(stage, str(ROOT))]
             res.update({f"{stage}_cells": n, f"{stage}_wall_s": w, f"{stage}_floor_s": f,
                         f"{stage}_floor_s_per_cell": f / max(n, 1), f"{stage}_efficiency": f / (w * workers)})
             print(f"{stage}: {n} cells, wall {w:.1f} s, floor {f:.1f} s, efficiency {f / (w * workers):.2f}",
