@@ -12,7 +12,7 @@ from models.indicators import STUDY_KEYS as CRITERIA
 from pipeline.document import glossary
 from pipeline.document.model import Col, Table, fmt
 from pipeline.sections import motion, optimum_compare
-from pipeline.sections.common import CRIT, CRIT_SHORT, FACTOR_SHORT, joined, plain, with_unit
+from pipeline.sections.common import CRIT, CRIT_SHORT, FACTOR_SHORT, joined, shown
 from pipeline.sections.context import Context, NotRun
 from pipeline.sections.joint_mechanism import UPPER_WHERE, joint_pairs, reach_effects
 from pipeline.sections.neck import mertz_sentence
@@ -193,8 +193,8 @@ def _rating_optimum(ctx: Context) -> list[str]:
                and (v - b[k][0]) / (b[k][1] - b[k][0]) >= 0.9]
     if not pressed:
         return []
-    words = joined(f"{glossary.parameter(k)} at {_shown(o['values'][k], b[k][2])} of at most "
-                   f"{_shown(b[k][1], b[k][2])}" for k in pressed)
+    words = joined(f"{glossary.parameter(k)} at {shown(o['values'][k], b[k][2])} of at most "
+                   f"{shown(b[k][1], b[k][2])}" for k in pressed)
     f = optimum_compare.facts(ctx)
     if f is None or not f["swaps"]:
         return [f"The rating of today's criteria wants another seat: its optimum on the response surface puts the "
@@ -202,15 +202,6 @@ def _rating_optimum(ctx: Context) -> list[str]:
                 "criterion wants this was not run (the sensitivity stage's comparison), so choose between the two "
                 "with that in mind."]
     return optimum_compare.sentence(ctx, f, short=True)
-
-
-def _shown(v: float, unit: str) -> str:
-    """A sensitivity parameter's value in the report's units (N/m as N/cm, m as cm)."""
-    if unit == "N/m":
-        return plain(v / 100) + " N/cm"
-    if unit == "m":
-        return plain(v * 100) + " cm"
-    return with_unit(v, unit)
 
 
 def limits(ctx: Context, states: list[str]) -> list[str]:

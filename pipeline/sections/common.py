@@ -49,6 +49,18 @@ def plain(v: float) -> str:
     return f"{v:,.0f}".replace(",", "\u2009") if abs(v) >= 1000 else f"{v:.3g}"
 
 
+# a seat parameter's SI unit -> (the unit the report writes it in, the factor to it): stiffness per cm, lengths in cm
+PARAMETER_UNITS = {"N/m": ("N/cm", 0.01), "m": ("cm", 100.0)}
+
+
+def shown(v: float, unit: str) -> str:
+    """A seat parameter's value (conf/space) as the report writes it, three significant digits as `plain`: N/m as
+    N/cm, m as cm (PARAMETER_UNITS), a scale ("-" or no unit) bare, any other unit after the value: "470 N/cm",
+    "0.5 cm", "1.09", "1 670 N m"."""
+    unit, factor = PARAMETER_UNITS.get(unit, (unit, 1.0))
+    return plain(v * factor) + ("" if unit in ("", "-") else f" {unit}")
+
+
 def with_unit(value, unit: str) -> str:
     """A value and its unit as a sentence shows them ("13.3 deg"; a value without a unit alone)."""
     text, shown = in_unit(value, unit)

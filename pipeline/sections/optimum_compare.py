@@ -10,20 +10,11 @@ import pandas as pd
 from models.indicators import STUDY_KEYS
 from pipeline.document import glossary
 from pipeline.document.model import Col, Paragraph, Table
-from pipeline.sections.common import joined, plain, with_unit
+from pipeline.sections.common import joined, shown, with_unit
 from pipeline.sections.context import Context, NotRun
 from pipeline.study.score import main_effect
 
 RUN_NAMES = {"optimum": "Rating optimum", "optimum:indicators": "Indicators' optimum"}
-
-
-def shown(v: float, unit: str) -> str:
-    """A parameter's value in the report's units (N/m as N/cm, m as cm)."""
-    if unit == "N/m":
-        return f"{plain(v / 100)} N/cm"
-    if unit == "m":
-        return f"{plain(v * 100)} cm"
-    return plain(v) + ("" if unit in ("", "-") else f" {unit}")
 
 
 def _value(v: float, unit: str) -> str:

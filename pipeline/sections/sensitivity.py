@@ -7,22 +7,13 @@ import pandas as pd
 
 from pipeline.document import glossary
 from pipeline.document import study_figures as sf
-from pipeline.document.model import Col, Figure, Paragraph, Table, fmt
+from pipeline.document.model import Col, Figure, Paragraph, Table
 from pipeline.sections import optimum_compare, section
-from pipeline.sections.common import in_unit, output_unit, plain, with_unit
+from pipeline.sections.common import in_unit, output_unit, plain, shown, with_unit
 from pipeline.sections.context import Context, NotRun
 
 
 INDEX_NAMES = {"mu_star": "μ*", "sigma": "σ"}  # the indices' symbols (Morris's; Sobol's S1, ST stay as they are)
-
-
-def shown(v: float, unit: str) -> str:
-    """A parameter's value in the report's units: N/m as N/cm, m as cm, a scale without unit."""
-    if unit == "N/m":
-        return f"{plain(v / 100)} N/cm"
-    if unit == "m":
-        return f"{fmt(v, 'cm')[0]} cm"
-    return plain(v) + ("" if unit in ("", "-") else f" {unit}")
 
 
 @section("sensitivity", "Global sensitivity, response surface and optimum", stage="pipeline.sensitivity",
