@@ -8,6 +8,7 @@ import numpy as np
 import pandas as pd
 
 from models.indicators import STUDY_KEYS
+from models.ratings import load_limits
 from pipeline.document import glossary
 from pipeline.document.model import Col, Paragraph, Table
 from pipeline.sections.common import joined, shown, with_unit
@@ -25,7 +26,8 @@ def _value(v: float, unit: str) -> str:
 def facts(ctx: Context) -> dict | None:
     """The comparison's numbers: the runs (by name), the far-end swap of each swapped parameter (its points lost,
     the criterion losing most, the capping limits it breaks), the parameter's mean Morris effect signs on the
-    study's indicators and its matrix factor's signs; None when the stage ran without a comparison."""
+    study's indicators and its matrix factor's signs, the rating's limits of the stage's severity (read from the
+    one details.json); None when the stage ran without a comparison."""
     try:
         m = ctx.json("sensitivity", "details.json")
     except NotRun:
@@ -51,7 +53,8 @@ def facts(ctx: Context) -> dict | None:
                       "driver_row": crit.get(s["driver"]), "over": over.to_dict(orient="records"),
                       "mu_negative": int((mu["value"] < 0).sum()), "mu_count": len(mu)})
     return {"runs": runs, "bounds": m["bounds"], "swaps": swaps, "means": c["indicator_means"],
-            "across": c.get("across") or [], "across_parameter": c.get("across_parameter")}
+            "across": c.get("across") or [], "across_parameter": c.get("across_parameter"),
+            "limits": load_limits((m.get("limits") or {}).get("severity", "medium"))}
 
 
 def across_words(f: dict, s: dict) -> tuple[str, bool] | None:
@@ -95,7 +98,7 @@ def sentence(ctx: Context, f: dict, short: bool = False) -> list[str]:
     form (without the indicators' sums and the parameters held)."""
     out = []
     r0, r1 = f["runs"]["optimum"], f["runs"].get("optimum:indicators")
-    lim = ctx_limits(ctx)
+    lim = f["limits"]
     for s in f["swaps"]:
         p, u = s["parameter"], f["bounds"][s["parameter"]][2]
         name = glossary.parameter(p)
@@ -160,20 +163,13 @@ def _held(f: dict) -> str:
     return f" (both optima put {joined(at)})" if at else ""
 
 
-def ctx_limits(ctx: Context) -> dict:
-    from models.ratings import load_limits
-
-    m = ctx.json("sensitivity", "details.json")
-    return load_limits((m.get("limits") or {}).get("severity", "medium"))
-
-
 def blocks(ctx: Context) -> list:
     """The section's paragraph and table of both optima, criterion by criterion."""
     f = facts(ctx)
     if f is None:
         return []
     bd = ctx.csv("sensitivity", "breakdown.csv")
-    lim = ctx_limits(ctx)
+    lim = f["limits"]
     names = [n for n in RUN_NAMES if n in set(bd["run"])] + [s for s in dict.fromkeys(bd["run"])
                                                               if s not in RUN_NAMES]
     head = {}

@@ -51,6 +51,16 @@ def _iso_words(rows: pd.DataFrame) -> str:
          about="the seatback, recliner and headrest component rigs against their configured curves, and the "
                "sled runs of the global and the advanced seatback model side by side")
 def sled_section(ctx: Context) -> list:
+    out = _components(ctx)
+    try:
+        sc = ctx.csv("sled", "sled_comparison.csv")
+    except NotRun:
+        return out
+    return out + _sled_runs(ctx, sc)
+
+
+def _components(ctx: Context) -> list:
+    """The component rigs against their configured curves: the paragraph, the table and the figure."""
     comp = ctx.csv("sled", "components.csv")
     comp = comp.assign(part=comp["rig"].str.replace("_", " "),
                        peak_txt=[quantity(p, u)[0] + " " + quantity(p, u)[1] for p, u in zip(comp["peak"], comp["unit"])],
@@ -78,11 +88,11 @@ def sled_section(ctx: Context) -> list:
                                   "peak_txt": Col("Peak reached", width=10, align="right"),
                                   "err_txt": Col("Largest error", width=10, align="right"),
                                   "rel_error": Col("Error of the peak (%)", "pct", width=10)})]
-    out += comp_fig
-    try:
-        sc = ctx.csv("sled", "sled_comparison.csv")
-    except NotRun:
-        return out
+    return out + comp_fig
+
+
+def _sled_runs(ctx: Context, sc: pd.DataFrame) -> list:
+    """The sled runs of the two seatback models: the comparison's paragraph and table, the runs' figures."""
     sc["base"] = sc["channel"].str.replace(r"_cfc\d+$", "", regex=True)
     sc["cfc"] = sc["channel"].str.extract(r"_cfc(\d+)$")[0]
     rows = []
@@ -105,21 +115,21 @@ def sled_section(ctx: Context) -> list:
     ctx.status["sled"] = (f"Model-to-model comparison ({{sec:sled}}; no test curves available): at {sev} the advanced "
                           f"and the global seatback model differ {neck_txt}{iso}.")
     sled_neck = glossary.neck(_sled_neck())
-    out += [Paragraph(f"At {sev} the two seatback models differ {neck_txt}; their largest difference is "
-                      f"{fmt(abs(wa['relative_difference']), 'pct')[0]} % "
-                      f"({SLED_CHANNELS.get(wa['base'], (wa['base'],))[0]}): the advanced model splits each seatback "
-                      f"load between the plane and the frame beam ({{tab:sled_compare}}). The sled runs use the "
-                      f"{sled_neck}."),
-            Table("sled_compare", "Peaks of the sled runs, global and advanced seatback model: the difference is "
-                  "advanced minus global, relative to global; the time difference is that of the peaks.",
-                  pd.DataFrame(rows), {"channel": Col("Channel", width=24), "unit": Col("Unit", width=4),
-                                       "global": Col("Global", width=7, align="right"),
-                                       "advanced": Col("Advanced", width=7, align="right"),
-                                       "rel": Col("Difference (%)", "pct", signed=True, width=8),
-                                       "dt": Col("Time difference (ms)", "ms", signed=True, width=8),
-                                       **({"iso": Col("ISO/TS 18571 rating", "2", width=8)}
-                                          if "iso_rating" in sc and sc["iso_rating"].notna().any() else {})},
-                  group="sev")]
+    out = [Paragraph(f"At {sev} the two seatback models differ {neck_txt}; their largest difference is "
+                     f"{fmt(abs(wa['relative_difference']), 'pct')[0]} % "
+                     f"({SLED_CHANNELS.get(wa['base'], (wa['base'],))[0]}): the advanced model splits each seatback "
+                     f"load between the plane and the frame beam ({{tab:sled_compare}}). The sled runs use the "
+                     f"{sled_neck}."),
+           Table("sled_compare", "Peaks of the sled runs, global and advanced seatback model: the difference is "
+                 "advanced minus global, relative to global; the time difference is that of the peaks.",
+                 pd.DataFrame(rows), {"channel": Col("Channel", width=24), "unit": Col("Unit", width=4),
+                                      "global": Col("Global", width=7, align="right"),
+                                      "advanced": Col("Advanced", width=7, align="right"),
+                                      "rel": Col("Difference (%)", "pct", signed=True, width=8),
+                                      "dt": Col("Time difference (ms)", "ms", signed=True, width=8),
+                                      **({"iso": Col("ISO/TS 18571 rating", "2", width=8)}
+                                         if "iso_rating" in sc and sc["iso_rating"].notna().any() else {})},
+                 group="sev")]
     runs = []
     for v in sorted(sc["severity_kmh"].unique(), reverse=True):
         try:
