@@ -2,6 +2,7 @@
 # one half fraction of the study's 2^4 matrix, the other half predicted without being seen. The study's stated
 # values (yields 700 / 1700 N m, 5 / 10 cm, 87.5 / 350 N/cm, the RID geometry) are never fitted.
 defaults:
+  - identify_schema         # its keys' types (pipeline/frame/configs.py); the values are here
   - override hydra/output: stage   # Hydra's record under outputs/.hydra-runs/identify/
   - override hydra/help: identify
   - _self_

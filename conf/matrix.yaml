@@ -2,6 +2,7 @@
 # the factor's config group (k_joint=soft ...) or a value of a config key (pulse.scale: [0.8, 1.0] adds a fifth
 # factor). Cells are the full product, numbered with the last factor varying fastest, as in the study.
 defaults:
+  - matrix_schema           # its keys' types (pipeline/frame/configs.py); the values are here
   - override hydra/output: stage   # Hydra's record under outputs/.hydra-runs/matrix/ (conf/hydra/output/stage.yaml)
   - override hydra/help: matrix
   - _self_

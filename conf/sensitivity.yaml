@@ -3,6 +3,7 @@
 # its cross-validated error, design maps against the rating limits and, with optimise=true, the surface's
 # optimum checked by a sled run.
 defaults:
+  - sensitivity_schema      # its keys' types (pipeline/frame/configs.py); the values are here
   - space: seat                    # the parameters: conf/space/seat.yaml (space=study: the study's four factors)
   - override hydra/output: stage   # Hydra's record under outputs/.hydra-runs/sensitivity/
   - override hydra/help: sensitivity

@@ -6,6 +6,7 @@
 # values, outputs/matrix/table1.csv), and the input that decides it most (Spearman's rank correlation).
 # Nothing is fitted here: the study's Table 1 is only compared with.
 defaults:
+  - trends_schema           # its keys' types (pipeline/frame/configs.py); the values are here
   - override hydra/output: stage   # Hydra's record under outputs/.hydra-runs/trends/
   - override hydra/help: trends
   - _self_

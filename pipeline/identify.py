@@ -71,8 +71,10 @@ def objective(df: pd.DataFrame | None, table1: pd.DataFrame, weights) -> float:
 def check(cfg, ctx) -> None:
     """The precheck: at most eight parameters, each with keys the config knows and bounds that hold the start;
     a known half; a search of at least one evaluation (target=test: `check_test`)."""
+    from pipeline.frame import configs
     from pipeline.frame.checks import check_choice, check_search
 
+    configs.check("identify", cfg)  # the types and the numbers' ranges, fit (pipeline/frame/configs.py)
     check_choice("target", cfg.target, ("study", "test"))
     if cfg.target == "test":
         from pipeline.study import seat_fit
@@ -84,15 +86,10 @@ def check(cfg, ctx) -> None:
     if len(params) > MAX_PARAMETERS:
         raise Refusal(f"parameters: {len(params)} given; accepted: at most {MAX_PARAMETERS} (identification fits "
                       "a few inputs on eight cells)")
-    if cfg.fit not in ("even", "odd"):
-        raise Refusal(f"fit = {cfg.fit}: accepted: even, odd (the half fraction the fit sees)")
     base = ctx.compose("config", ["identified=none"], where="parameters: ")
     check_parameters(params, base, stated(), "is the study's stated value or the occupant's and neck's own (validated "
                      "on their rigs); accepted: seat, headrest, pulse and K-lower curve inputs")
     check_search("search", cfg.search)
-    for k, x in cfg.rigs.items():
-        if x is not None and (isinstance(x, bool) or not isinstance(x, (int, float)) or not x > 0):
-            raise Refusal(f"rigs.{k} = {x}: accepted: a positive number, or null for the validate_sled stage's")
     ref = Path(cfg.reference) if cfg.reference else REFERENCE
     if not (ref / "paper_table1.csv").is_file():
         raise Refusal(f"reference = {ref}: no paper_table1.csv there (the study's Table 1)", "input")

@@ -45,6 +45,7 @@ from omegaconf import DictConfig, ListConfig, OmegaConf
 
 import models.schema  # noqa: F401  (registers the structured configs the cells compose)
 from models.indicators import STUDY_KEYS as CRITERIA
+from pipeline.frame import configs
 from pipeline.frame.app import fail, pyplot, stage
 from pipeline.frame.checks import check_file, check_n_jobs, check_option, check_overrides, check_sim
 from pipeline.frame.messages import Refusal, warn
@@ -206,24 +207,16 @@ def check(mcfg, ctx) -> None:
     if not isinstance(mcfg.get("design"), DictConfig) or not flat_design(mcfg.design):
         raise Refusal(f"design = {mcfg.get('design')}: no factors; give factor: [levels], e.g. "
                       "design.k_joint=[soft,stiff] (the default design: conf/matrix.yaml)")
+    configs.check("matrix", mcfg)  # the types and the numbers' ranges (pipeline/frame/configs.py)
     design = flat_design(mcfg.design)
     fixed = check_overrides("fixed", mcfg.fixed, ctx) + check_overrides("extra", mcfg.get("extra") or [], ctx)
     check_option("launcher", mcfg.launcher, ctx, "hydra/launcher")
     check_n_jobs(mcfg.n_jobs)
-    size = mcfg.get("chunk_size")
-    if size is not None and (isinstance(size, bool) or not isinstance(size, int) or size < 1):
-        raise Refusal(f"chunk_size = {size}: cells a sweep job runs, a whole number from 1 (1: one job a cell), or "
-                      "null (from the number of cells and the workers)")
-    if not isinstance(mcfg.figures, bool):
-        raise Refusal(f"figures = {mcfg.figures}: accepted: true, false")
     if mcfg.reference:
         check_file("reference", mcfg.reference, "reference table")
     # composing and validating the cells is the slow part (some 0.15 s a composition): its outcome is a
     # function of conf/, the code and these overrides, kept beside the compose index once it passed
     reach = mcfg.get("out_of_reach")
-    if reach is not None and (isinstance(reach, bool) or not isinstance(reach, (int, float))):
-        raise Refusal(f"out_of_reach = {reach}: the headrest's distance behind the head for the matrix without it, "
-                      "in m, or null (not run); accepted range (0, 0.3] m")
     key = _checked_key(design, [*fixed, f"out_of_reach={reach}"])
     seen = _stored(Path(str(mcfg.output_dir))).get("checked", {})
     if key in seen:

@@ -81,12 +81,14 @@ def check(cfg, ctx) -> None:
     """The precheck: the evaluator, the parameters (keys the config knows holding numbers, or a blend between
     two options of a curve group; bounds), the method and its sample size, the outputs, the ratings and their
     limits, the objective, the maps, the surface; then the base point and the box's two extreme corners are
-    composed and validated, so a point that cannot run is refused with the parameter that makes it so."""
+    composed and validated, so a point that cannot run is refused with the parameter that makes it so. The types
+    and the numbers' ranges are the schema's (pipeline/frame/configs.py)."""
+    from pipeline.frame import configs
+
+    configs.check("sensitivity", cfg)
     check_choice("evaluator", cfg.evaluator, ("sled", "function"))
     params = _check_parameters(cfg)
     _check_method(cfg.method)
-    if not isinstance(cfg.optimise, bool):
-        raise Refusal(f"optimise = {cfg.optimise}: accepted: true, false")
     _check_maps(cfg, params)
     _check_across(cfg, params)
     if cfg.evaluator == "function":
@@ -135,38 +137,24 @@ def _check_parameters(cfg):
 
 
 def _check_method(m) -> None:
-    """The sampling method and its sizes (Morris trajectories and levels, Sobol's base sample), the bootstrap."""
+    """The sampling method, a Morris grid's even levels, a Sobol sample's power of 2 (the sizes' ranges: the
+    schema's rules)."""
     check_choice("method.name", m.name, gsa.METHODS)
-    if isinstance(m.n, bool) or not isinstance(m.n, int) or m.n < 2:
-        raise Refusal(f"method.n = {m.n}: a whole number >= 2 is expected (Morris: trajectories; Sobol: the base "
-                      "sample N, a power of 2)")
     if m.name == "sobol" and m.n & (m.n - 1):
         warn(f"method.n = {m.n}: not a power of 2; Saltelli's sample loses the Sobol sequence's balance "
              f"(e.g. {1 << (m.n.bit_length() - 1)} or {1 << m.n.bit_length()})")
-    if isinstance(m.levels, bool) or not isinstance(m.levels, int) or m.levels < 2 or m.levels % 2:
+    if m.levels % 2:
         raise Refusal(f"method.levels = {m.levels}: an even whole number >= 2 is expected (Morris grid levels)")
-    for k in ("bootstrap",):
-        if isinstance(m[k], bool) or not isinstance(m[k], int) or m[k] < 10:
-            raise Refusal(f"method.{k} = {m[k]}: a whole number >= 10 is expected (bootstrap resamples)")
-    if not isinstance(m.confidence, float) or not 0.5 <= m.confidence < 1.0:
-        raise Refusal(f"method.confidence = {m.confidence}: accepted: a level in [0.5, 1), e.g. 0.95")
-    for k in ("second_order",):
-        if not isinstance(m[k], bool):
-            raise Refusal(f"method.{k} = {m[k]}: accepted: true, false")
 
 
 def _check_maps(cfg, params) -> None:
-    """The held values, the surface and the design maps (pairs of parameters, held values, grid)."""
+    """The held values, the surface's kind and the design maps (pairs of parameters, held values)."""
     for k, v in (cfg.get("hold") or {}).items():  # a held name that is not a parameter is not held (no effect)
         if k in params:
             lo, hi = list(params[k].bounds)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not lo <= v <= hi:
                 raise Refusal(f"hold.{k} = {v}: a value within parameters.{k}.bounds [{lo:g}, {hi:g}] is expected")
-    s = cfg.surface
-    check_choice("surface.kind", s.kind, ("gp", "poly"))
-    for k, lo in (("folds", 2), ("max_samples", 10), ("degree", 1)):
-        if isinstance(s[k], bool) or not isinstance(s[k], int) or s[k] < lo:
-            raise Refusal(f"surface.{k} = {s[k]}: a whole number >= {lo} is expected")
+    check_choice("surface.kind", cfg.surface.kind, ("gp", "poly"))
     names = list(params)
     pairs = cfg.maps.pairs or []
     for i, pr in enumerate(pairs):
@@ -186,8 +174,6 @@ def _check_maps(cfg, params) -> None:
         lo, hi = list(params[k].bounds)
         if isinstance(v, bool) or not isinstance(v, (int, float)) or not lo <= v <= hi:
             raise Refusal(f"maps.at.{k} = {v}: a value within parameters.{k}.bounds [{lo:g}, {hi:g}] is expected")
-    if isinstance(cfg.maps.grid, bool) or not isinstance(cfg.maps.grid, int) or not 5 <= cfg.maps.grid <= 400:
-        raise Refusal(f"maps.grid = {cfg.maps.grid}: accepted: a whole number of points per axis in [5, 400]")
 
 
 def _check_across(cfg, params) -> None:

@@ -45,7 +45,6 @@ from pipeline.study.evaluators import Evaluator
 from pipeline.study.score import main_effects
 from pipeline.study.space import Space, check_parameters
 
-MAX_POINTS = 4096
 
 
 def effect_name(criterion: str, factor: str) -> str:
@@ -161,21 +160,17 @@ def _figure(eff: pd.DataFrame, path: Path) -> None:
 def check(cfg, ctx) -> None:
     """The precheck: the inputs (keys the matrix's config knows, holding numbers, none of the study's stated
     values; bounds), the sample, the robust share, the model's table and the study's; then the configs at the
-    inputs' low and high bounds are composed and built, so a point that cannot run is refused before any."""
+    inputs' low and high bounds are composed and built, so a point that cannot run is refused before any. The
+    types and the numbers' ranges (points, seed, robust) are the schema's (pipeline/frame/configs.py)."""
+    from pipeline.frame import configs
+
+    configs.check("trends", cfg)
     if cfg.parameters_from and str(cfg.parameters_from) not in ("identify",):
         raise Refusal(f"parameters_from = {cfg.parameters_from}: accepted: identify (conf/identify.yaml's "
                       "parameters) or \"\" (only `more`)")
     params = parameters(cfg, lambda name: ctx.compose(name, [], where="parameters_from: "))
     if not params:
         raise Refusal("parameters_from and more: no input to vary; give parameters_from=identify or inputs in more")
-    p = cfg.points
-    if isinstance(p, bool) or not isinstance(p, int) or not 2 <= p <= MAX_POINTS:
-        raise Refusal(f"points = {p}: accepted: a whole number of Latin hypercube points in [2, {MAX_POINTS}]")
-    if isinstance(cfg.seed, bool) or not isinstance(cfg.seed, int):
-        raise Refusal(f"seed = {cfg.seed}: accepted: a whole number")
-    r = cfg.robust
-    if isinstance(r, bool) or not isinstance(r, (int, float)) or not 0.5 < r <= 1.0:
-        raise Refusal(f"robust = {r}: accepted: a share of the points in (0.5, 1]")
     mcfg = ctx.compose(str(cfg.matrix), [], where="matrix: ")
     fixed = (check_overrides("matrix.fixed", mcfg.fixed, ctx) + check_overrides("matrix.extra", mcfg.get("extra") or [],
                                                                                   ctx)

@@ -75,7 +75,7 @@ CASES = [  # (id, app, arguments, what the one line must name)
     ("misspelled key in fixed", "matrix", ["fixed=['+solver.dtt=1e-5']"], "solver.dtt"),
     ("bad extra override", "matrix", ["extra=['solver.dt=fast']"], "solver.dt"),
     ("headrest out of reach beyond the distance range", "matrix", ["out_of_reach=0.5"],
-     "out_of_reach = 0.5: design.d_x.distance = 0.5: accepted range (0, 0.3] m"),
+     "out_of_reach = 0.5: accepted range (0, 0.3] m"),
     ("headrest out of reach not a distance", "matrix", ["out_of_reach=far"], "out_of_reach = far"),
     ("unquoted list override", "matrix", ["extra=[cache.dir=/x]"], "extra=\"['cache.dir=/x']\""),
     ("fixed override that fails every cell", "matrix", ["fixed=['design.d_x.distance=-0.01']"],

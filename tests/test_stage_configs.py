@@ -10,6 +10,7 @@ from omegaconf import OmegaConf, open_dict
 from omegaconf.errors import ValidationError
 
 from conftest import CONF, ROOT
+from models.constraints import WholeNumber
 from models.schema import unruled
 from pipeline.frame import configs
 from pipeline.frame.messages import Refusal
@@ -27,7 +28,7 @@ def _compose(name, *overrides):
 def test_the_yaml_names_its_schema_and_holds_its_values(name):
     text = yaml.safe_load((ROOT / "conf" / f"{name}.yaml").read_text())
     assert text["defaults"][0] == f"{name}_schema"
-    fields = set(configs.SCHEMAS[name].__dataclass_fields__)
+    fields = set(configs.SCHEMAS[name].__dataclass_fields__) - set(configs.FROM_GROUPS.get(name, ()))
     assert set(text) - {"defaults"} == fields  # every value in the YAML (dvc exp run -S conf/<name>.yaml:key=v)
     cfg = _compose(name)
     assert OmegaConf.get_type(cfg) is configs.SCHEMAS[name]
@@ -44,6 +45,8 @@ def test_the_schema_adds_only_unset_options(name):
     text = yaml.safe_load((ROOT / "conf" / f"{name}.yaml").read_text())
     text.pop("defaults")
     cfg = OmegaConf.to_container(_compose(name))
+    for k in configs.FROM_GROUPS.get(name, ()):  # a config group's keys (conf/space/), not the YAML's
+        cfg.pop(k)
     added = _keys(cfg) - _keys(text)
     assert _keys(text) <= _keys(cfg) and all(OmegaConf.select(OmegaConf.create(cfg), k) is None for k in added)
 
@@ -56,8 +59,12 @@ def test_every_number_has_its_rule(name):
 def _cases():
     for cls, rules in configs.RULES.items():
         name, path = next((n, p) for n, c in configs.SCHEMAS.items() for p in _paths(c, cls))
-        for key in rules:
+        for key, rule in rules.items():
+            RULE_OF[name, ".".join([*path, key])] = rule
             yield name, ".".join([*path, key])
+
+
+RULE_OF: dict = {}  # (stage, key) -> its rule, as _cases found it
 
 
 def _paths(root, cls, path=()):
@@ -77,9 +84,51 @@ def test_a_number_off_its_rule_is_refused_in_one_line(name, key, bad):
     try:
         OmegaConf.update(cfg, key, [bad] if isinstance(value, (list, type(OmegaConf.create([])))) else bad)
     except ValidationError:  # a whole number's type refuses it already (the precheck's line: "must be ...")
-        assert isinstance(value, int)
+        assert isinstance(value, int) or isinstance(RULE_OF[name, key], WholeNumber)  # (an unset count: None)
         return
     with pytest.raises(Refusal) as e:
         configs.check(name, cfg)
     line = str(e.value)
     assert "\n" not in line and line.startswith(key) and "accepted" in line, line
+
+
+# What a stage's precheck refuses now that its schema types its keys and its rules range its numbers: the line
+# names the key (in-process, through the stage's own precheck: the type's line or the rule's, before any run).
+STAGE_BAD = [
+    ("matrix", ["chunk_size=0"], "chunk_size = 0: accepted range [1, "),
+    ("matrix", ["figures=maybe"], "figures = maybe: must be true or false"),
+    ("matrix", ["out_of_reach=0.5"], "out_of_reach = 0.5: accepted range (0, 0.3] m"),
+    ("matrix", ["n_jobs=1.5"], "n_jobs = 1.5: must be a whole number"),
+    ("trends", ["points=1"], "points = 1: accepted range [2, 4096]"),
+    ("trends", ["robust=0.4"], "robust = 0.4: accepted range (0.5, 1]"),
+    ("trends", ["seed=-1"], "seed = -1: accepted range [0, "),
+    ("identify", ["fit=half"], "fit = half: accepted: even, odd"),
+    ("identify", ["rigs.speed=-1"], "rigs.speed = -1: accepted range (0, 10] m/s"),
+    ("identify", ["search.local=-2"], "search.local = -2: accepted range [0, "),
+    ("identify", ["write=perhaps"], "write = perhaps: must be true or false"),
+    ("sensitivity", ["method.n=1"], "method.n = 1: accepted range [2, "),
+    ("sensitivity", ["method.levels=3"], "method.levels = 3: an even whole number"),
+    ("sensitivity", ["method.confidence=1.0"], "method.confidence = 1: accepted range [0.5, 1)"),
+    ("sensitivity", ["method.bootstrap=5"], "method.bootstrap = 5: accepted range [10, "),
+    ("sensitivity", ["optimise=maybe"], "optimise = maybe: must be true or false"),
+    ("sensitivity", ["surface.folds=1"], "surface.folds = 1: accepted range [2, "),
+    ("sensitivity", ["maps.grid=4"], "maps.grid = 4: accepted range [5, 400]"),
+    ("sensitivity", ["n_jobs=0"], "n_jobs = 0: a whole number of joblib workers"),
+]
+
+
+@pytest.mark.parametrize("name, args, line", STAGE_BAD, ids=[f"{n}:{a[0]}" for n, a, _ in STAGE_BAD])
+def test_a_stage_refuses_a_bad_key_in_one_line_naming_it(name, args, line, capsys, tmp_path, monkeypatch):
+    import importlib
+
+    from pipeline.frame import precheck
+
+    mod = importlib.import_module(f"pipeline.{name}")
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(SystemExit) as e:
+        precheck.precheck(name, mod.check, open_keys=getattr(mod, "OPEN_KEYS", ()),
+                          argv=args + [f"output_dir={tmp_path / 'out'}"])
+    assert e.value.code == 2
+    err = [ln for ln in capsys.readouterr().err.splitlines() if ln.strip() and not ln.startswith("warning:")]
+    assert len(err) == 1 and line in err[0], err
+    assert not (tmp_path / "out").exists()

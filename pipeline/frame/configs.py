@@ -19,6 +19,8 @@ from omegaconf import MISSING
 
 from models.constraints import Interval, OneOf, WholeNumber, non_negative, positive
 from models.filters import CFC_CLASSES
+from models.schema import RULES as SLED_RULES
+from models.schema import Dx
 
 
 # ----------------------------------------------------------------------------- anova
@@ -81,6 +83,162 @@ class ReportCfg:
     rating_severity: str = "medium"  # a severity of conf/ratings/euroncap.yaml (checked by the stage)
     matrix_overrides: Any = None  # the matrix's overrides for the model section (a list), null: the matrix's own
     vector_stage_figures: bool = False
+
+
+# ----------------------------------------------------------------------------- matrix
+@dataclass
+class MatrixCfg:
+    design: Any = MISSING  # factor -> its levels (the stage checks what a design looks like)
+    fixed: Any = field(default_factory=list)  # overrides of every cell
+    out_of_reach: Optional[float] = None  # m behind the head, null: not run
+    extra: Any = field(default_factory=list)
+    launcher: str = "joblib"  # an option of hydra/launcher (checked by the stage)
+    n_jobs: int = -1
+    chunk_size: Optional[int] = None  # null: from the number of cells and the workers
+    output_dir: str = MISSING
+    reference: str = ""
+    figures: bool = False
+
+
+# ----------------------------------------------------------------------------- trends
+@dataclass
+class TrendsCfg:
+    parameters_from: str = "identify"  # identify or "" (checked by the stage)
+    more: Any = field(default_factory=dict)  # name -> keys, bounds, log, unit, reason (the stage checks them)
+    points: int = MISSING
+    seed: int = MISSING
+    robust: float = MISSING
+    matrix: str = "matrix"
+    extra: Any = field(default_factory=list)
+    model_table: str = MISSING
+    output_dir: str = MISSING
+    reference: str = ""
+
+
+# ----------------------------------------------------------------------------- identify
+@dataclass
+class IdentifyObjective:
+    cells: float = MISSING
+    effects: float = MISSING
+
+
+@dataclass
+class Search:  # a search's budget: Sobol points, then Nelder-Mead evaluations
+    initial: int = MISSING
+    local: int = MISSING
+    seed: int = MISSING
+
+
+@dataclass
+class IdentifyRigs:  # validate_sled's rigs (RigsCfg) where a value is given
+    max_load: Optional[float] = None  # N
+    speed: Optional[float] = None  # m/s
+    dt: Optional[float] = None  # s
+
+
+@dataclass
+class IdentifySensitivity:
+    step: float = MISSING  # share of the box
+    min_effect: float = MISSING
+
+
+@dataclass
+class IdentifyCfg:
+    target: str = "study"  # study or test (checked by the stage)
+    fit: str = "even"  # even or odd
+    parameters: Any = MISSING  # name -> keys, bounds, log, unit, reason (the stage checks them)
+    objective: IdentifyObjective = field(default_factory=IdentifyObjective)
+    search: Search = field(default_factory=Search)
+    write: bool = False
+    rig_tolerance: float = MISSING
+    rigs: IdentifyRigs = field(default_factory=IdentifyRigs)
+    write_to: str = MISSING
+    matrix: str = "matrix"
+    extra: Any = field(default_factory=list)
+    output_dir: str = MISSING
+    reference: str = ""
+    test: Any = field(default_factory=list)  # one path or a list
+    held_out_test: Any = field(default_factory=list)
+    correlate: str = "correlate"
+    fit_channels: Any = field(default_factory=list)
+    held_out_channels: Any = field(default_factory=list)
+    channel_weights: Any = field(default_factory=dict)  # channel -> weight (the test fit checks them)
+    test_parameters: Any = field(default_factory=list)
+    sensitivity: IdentifySensitivity = field(default_factory=IdentifySensitivity)
+    test_search: Search = field(default_factory=Search)
+    n_jobs: int = -1
+
+
+# ----------------------------------------------------------------------------- sensitivity
+@dataclass
+class SensitivityMethod:
+    name: str = MISSING  # morris or sobol (checked by the stage, with the closest name)
+    n: int = MISSING
+    levels: int = MISSING
+    second_order: bool = True
+    seed: int = MISSING
+    bootstrap: int = MISSING
+    confidence: float = MISSING
+
+
+@dataclass
+class SensitivityRatings:
+    file: str = ""
+    severity: str = "medium"  # a severity of the ratings file (checked by the stage)
+    limit: str = "capping"  # capping, lpl or hpl (checked by the stage)
+    criteria: Any = "all"  # all or a list of the rating's criteria
+
+
+@dataclass
+class SensitivitySurface:
+    kind: str = "gp"  # gp or poly (checked by the stage)
+    degree: int = MISSING
+    folds: int = MISSING
+    max_samples: int = MISSING
+    seed: int = MISSING
+
+
+@dataclass
+class SensitivityMaps:
+    pairs: Any = field(default_factory=list)  # [[a, b], ...] parameter names
+    grid: int = MISSING
+    at: Any = field(default_factory=dict)  # name -> a value within its bounds (checked by the stage)
+
+
+@dataclass
+class SensitivityAcross:
+    parameter: Optional[str] = None
+    values: Any = field(default_factory=list)  # within the parameter's bounds (checked by the stage)
+
+
+@dataclass
+class SensitivityCompare:
+    objectives: Any = field(default_factory=list)
+    swap: Any = field(default_factory=list)
+    across: Optional[SensitivityAcross] = field(default_factory=SensitivityAcross)
+
+
+@dataclass
+class SensitivityCfg:
+    parameters: Any = None  # from the config group space (conf/space/): name -> keys or blend, bounds, unit, label
+    evaluator: str = "sled"  # sled or function (checked by the stage)
+    function: str = ""
+    hold: Any = field(default_factory=dict)  # name -> a value within its bounds (checked by the stage)
+    method: SensitivityMethod = field(default_factory=SensitivityMethod)
+    base: Any = field(default_factory=list)
+    matrix: str = "matrix"
+    extra: Any = field(default_factory=list)
+    launcher: str = ""
+    n_jobs: Optional[int] = None  # null: the matrix's
+    outputs: Any = MISSING
+    ratings: SensitivityRatings = field(default_factory=SensitivityRatings)
+    surface: SensitivitySurface = field(default_factory=SensitivitySurface)
+    maps: SensitivityMaps = field(default_factory=SensitivityMaps)
+    optimise: bool = False
+    objective: str = "rating"
+    indicators: Any = MISSING
+    compare: SensitivityCompare = field(default_factory=SensitivityCompare)
+    output_dir: str = MISSING
 
 
 # ----------------------------------------------------------------------------- validate_neck
@@ -178,7 +336,12 @@ class ValidateNeckCfg:
     minisled: Minisled = field(default_factory=Minisled)
 
 
-SCHEMAS = {"validate_neck": ValidateNeckCfg, "anova": AnovaCfg, "validate_sled": ValidateSledCfg, "correlate": CorrelateCfg, "report": ReportCfg}
+SCHEMAS = {"validate_neck": ValidateNeckCfg, "anova": AnovaCfg, "validate_sled": ValidateSledCfg,
+           "correlate": CorrelateCfg, "report": ReportCfg, "matrix": MatrixCfg, "trends": TrendsCfg,
+           "identify": IdentifyCfg, "sensitivity": SensitivityCfg}
+# the keys of a stage config that a config group of its defaults list fills (conf/space/ the sensitivity's
+# parameters), not its YAML
+FROM_GROUPS = {"sensitivity": ("parameters",)}
 
 # the range of every number of the stage configs (models.schema.check_node's loop reads it)
 JOBS = WholeNumber(-1024, 1024, "joblib workers (-1: every core; 0 is refused by frame/checks.check_n_jobs)")
@@ -186,6 +349,10 @@ S = positive(2.0, "s", "a pendulum or sled test lasts a fraction of a second")
 T = non_negative(2.0, "s", "a time in such a test")
 DEG = Interval(-180.0, 180.0, unit="deg")
 NM = Interval(-1.0e3, 1.0e3, unit="N m", note="a neck's moment, ten times a dummy's peak")
+SEED = WholeNumber(0, 2**32 - 1)  # numpy's seeds
+RIGS = {"max_load": positive(1.0e5, "N", "the rigs push seat parts, some kN"),
+        "speed": positive(10.0, "m/s", "a quasi-static rig moves at cm/s"),
+        "dt": positive(0.01, "s")}
 RULES: dict = {
     ValidateNeckCfg: {"n_jobs": JOBS},
     NeckStart: {"c_scale": positive(10.0), "h_scale": positive(10.0), "rom_ext_deg": positive(90.0, "deg")},
@@ -202,12 +369,31 @@ RULES: dict = {
     Certification: {"duration": S},
     Minisled: {"duration": S},
     ValidateSledCfg: {"severities_kmh": positive(100.0, "km/h", "a sled pulse's velocity change"), "n_jobs": JOBS},
-    RigsCfg: {"max_load": positive(1.0e5, "N", "the rigs push seat parts, some kN"),
-              "speed": positive(10.0, "m/s", "a quasi-static rig moves at cm/s"),
-              "dt": positive(0.01, "s")},
+    RigsCfg: RIGS,
     CorrelateCfg: {"time_zero": Interval(-1.0, 1.0, unit="s", note="the test time of the model's pulse start"),
                    "unclassed_cfc": OneOf(CFC_CLASSES, "the SAE J211 classes"),
                    "end_fraction": Interval(0.0, 1.0, lo_open=True, hi_open=True, note="a share of the peak")},
+    MatrixCfg: {"n_jobs": JOBS, "chunk_size": WholeNumber(1, 100_000),
+                "out_of_reach": SLED_RULES[Dx]["distance"]},  # a headrest distance: the sled config's own rule
+    TrendsCfg: {"points": WholeNumber(2, 4096), "seed": SEED,
+                "robust": Interval(0.5, 1.0, lo_open=True, note="a share of the points")},
+    IdentifyCfg: {"fit": OneOf(("even", "odd"), "the half fraction the fit sees"),
+                  "rig_tolerance": positive(1.0, note="a component rig's relative error"), "n_jobs": JOBS},
+    IdentifyObjective: {"cells": non_negative(1.0e3, note="a weight"), "effects": non_negative(1.0e3, note="a weight")},
+    Search: {"initial": WholeNumber(0, 100_000), "local": WholeNumber(0, 100_000), "seed": SEED},
+    IdentifyRigs: RIGS,
+    IdentifySensitivity: {"step": positive(0.5, note="a share of the box"),
+                          "min_effect": non_negative(1.0, note="a change of the mean rating")},
+    SensitivityCfg: {"n_jobs": JOBS},
+    SensitivityMethod: {"n": WholeNumber(2, 1_000_000),
+                        "levels": WholeNumber(2, 1000), "seed": SEED,
+                        "bootstrap": WholeNumber(10, 1_000_000),
+                        "confidence": Interval(0.5, 1.0, hi_open=True, note="a confidence level, e.g. 0.95")},
+    SensitivitySurface: {"degree": WholeNumber(1, 10),
+                         "folds": WholeNumber(2, 1000),
+                         "max_samples": WholeNumber(10, 1_000_000),
+                         "seed": SEED},
+    SensitivityMaps: {"grid": WholeNumber(5, 400)},
 }
 
 
