@@ -71,7 +71,7 @@ def _run(*args, **kw):
     (["parameters.k_lower.bounds=[2.0,0.25]"], "parameters.k_lower.bounds"),
     (["fit=all"], "fit = all"),
     (["search.initial=0", "search.local=0"], "search"),
-    (["search.initial=true"], "search.initial = True: accepted: a whole number >= 0"),  # not a count
+    (["search.initial=true"], "search.initial = True: must be a whole number"),  # not a count (the schema)
     (["rigs.speed=0"], "rigs.speed = 0"),
 ])
 def test_bad_input_is_refused_in_one_line(tmp_path, args, expect):

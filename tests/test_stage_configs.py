@@ -132,3 +132,18 @@ def test_a_stage_refuses_a_bad_key_in_one_line_naming_it(name, args, line, capsy
     err = [ln for ln in capsys.readouterr().err.splitlines() if ln.strip() and not ln.startswith("warning:")]
     assert len(err) == 1 and line in err[0], err
     assert not (tmp_path / "out").exists()
+
+
+def test_a_stage_config_that_does_not_name_its_schema_is_typed_and_ruled_too():
+    """A matrix config of the user's own (`--config-name`, or the `matrix` another stage runs on) without the
+    schema in its defaults: its keys are typed and ruled as the YAML's are, each refusal one line naming the key."""
+    own = {"design": {"k_joint": ["soft"]}, "fixed": [], "launcher": "joblib", "n_jobs": 2, "output_dir": "x",
+           "reference": "", "figures": False, "extra_key": "kept as before"}
+    configs.check("matrix", OmegaConf.create(own))  # absent keys take the schema's defaults
+    for bad, line in (({"chunk_size": 0}, "chunk_size = 0: accepted range [1, "),
+                      ({"chunk_size": "many"}, "chunk_size = many: "), ({"figures": "maybe"}, "figures = maybe: ")):
+        with pytest.raises(Refusal) as e:
+            configs.check("matrix", OmegaConf.create({**own, **bad}))
+        assert "\n" not in str(e.value) and str(e.value).startswith(line), str(e.value)
+    with pytest.raises(Refusal, match=r"^points: missing"):
+        configs.check("trends", OmegaConf.create({"seed": 1, "robust": 0.9}))

@@ -407,10 +407,24 @@ register()
 
 
 def check(name: str, cfg) -> None:
-    """The rules of a stage config's numbers (RULES): the first one broken, as a Refusal of one line."""
+    """The rules of a stage config's numbers (RULES): the first one broken, as a Refusal of one line. A config of
+    the stage's own that does not name the schema (`--config-name`, or another matrix a stage runs on) is typed
+    here first, its keys the schema knows merged onto it (a wrong type, a missing number: one line too)."""
+    from omegaconf import OmegaConf
+    from omegaconf.errors import MissingMandatoryValue, OmegaConfBaseException
+
     from models.schema import check_node
     from pipeline.frame.messages import Refusal
 
-    msg = check_node(SCHEMAS[name], cfg, rules=RULES)
+    cls = SCHEMAS[name]
+    try:
+        if OmegaConf.get_type(cfg) is not cls:
+            known = {k: v for k, v in cfg.items() if k in cls.__dataclass_fields__}
+            cfg = OmegaConf.merge(OmegaConf.structured(cls), known)
+        msg = check_node(cls, cfg, rules=RULES)
+    except MissingMandatoryValue as e:
+        raise Refusal(f"{e.full_key}: missing; give its value (conf/{name}.yaml has one)") from None
+    except OmegaConfBaseException as e:
+        raise Refusal(f"{e.full_key} = {getattr(e, 'value', '?')}: {str(e).splitlines()[0]}") from None
     if msg:
         raise Refusal(msg)
