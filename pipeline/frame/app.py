@@ -11,7 +11,6 @@ import functools
 import shutil
 import sys
 
-import pipeline.frame.configs  # noqa: F401  (registers the stage configs' schemas before any composition)
 from pipeline.frame.messages import Refusal
 from pipeline.frame.precheck import CONF, _compose_once, precheck
 
@@ -34,6 +33,12 @@ def stage(config_name: str, *, check=None, app: str | None = None, output_key: s
     """Decorator: the app's entry point around its task function `fn(cfg)` (see the module docstring). The
     entry point keeps the task as `.task`; `python -m pipeline.<app>` and the console scripts call it."""
     import hydra
+
+    if config_name != "config":
+        # a stage's config: the stages' schemas are registered before any composition (a stage may compose
+        # another's); the sled config's schema is models.schema's, so the simulate app and its sweep jobs, the
+        # commands started most often, do not build the stages' (about 0.1 s)
+        import pipeline.frame.configs  # noqa: F401
 
     def deco(fn):
         name = app or config_name
