@@ -70,6 +70,7 @@ stages:
     cmd: python -m pipeline.validate_neck
     deps:
       - pipeline/document/glossary.py
+      - pipeline/document/neck_figures.py
       - pipeline/document/study_figures.py   # its figures drawn for print, in the reader's names
       - pipeline/study/design.py
       - pipeline/validate_neck.py
