@@ -106,6 +106,8 @@ STAGE_BAD = [
     ("identify", ["rigs.speed=-1"], "rigs.speed = -1: accepted range (0, 10] m/s"),
     ("identify", ["search.local=-2"], "search.local = -2: accepted range [0, "),
     ("identify", ["write=perhaps"], "write = perhaps: must be true or false"),
+    ("identify", ["sensitivity.step=0.6", "target=test"], "sensitivity.step = 0.6: accepted range (0, 0.5]"),
+    ("identify", ["sensitivity.step=0", "target=test"], "sensitivity.step = 0: accepted range (0, 0.5]"),
     ("sensitivity", ["method.n=1"], "method.n = 1: accepted range [2, "),
     ("sensitivity", ["method.levels=3"], "method.levels = 3: an even whole number"),
     ("sensitivity", ["method.confidence=1.0"], "method.confidence = 1: accepted range [0.5, 1)"),

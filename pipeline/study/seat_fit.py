@@ -175,8 +175,6 @@ def _check_lists(cfg) -> None:
         if k not in fit or isinstance(v, bool) or not isinstance(v, (int, float)) or not v > 0:
             raise Refusal(f"channel_weights.{k} = {v}: accepted: a positive weight of a fit channel")
     check_search("test_search", cfg.test_search)
-    if not 0 < float(cfg.sensitivity.step) <= 0.5:
-        raise Refusal(f"sensitivity.step = {cfg.sensitivity.step}: accepted: a share of the box in (0, 0.5]")
     check_n_jobs(cfg.n_jobs)
 
 
