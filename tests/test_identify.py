@@ -6,7 +6,7 @@ import pandas as pd
 import pytest
 import yaml
 
-from conftest import assert_refused, run_app
+from conftest import ROOT, assert_refused, run_app
 from pipeline.study.design import CELLS, FACTORS, HALF_EVEN, HALF_ODD, reference
 from pipeline.study.space import Space
 from pipeline.identify import objective
@@ -122,17 +122,28 @@ def test_a_short_identification_fits_one_half_and_scores_both(tmp_path):
 
 
 def test_both_searches_check_their_budget_with_one_rule():
-    """identify's `search` and its target=test's `test_search` (pipeline.study.seat_fit) are one check."""
-    from omegaconf import OmegaConf
+    """identify's `search` and its target=test's `test_search` (pipeline.study.seat_fit): each count by the one
+    rule of `Search` (pipeline/frame/configs.py), the budget of at least one evaluation by one check."""
+    from hydra import compose, initialize_config_dir
+    from omegaconf import OmegaConf, open_dict
 
+    from pipeline.frame import configs
     from pipeline.frame.checks import check_search
     from pipeline.frame.messages import Refusal
 
+    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
+        cfg = compose("identify")
+    with open_dict(cfg):
+        cfg.pop("hydra", None)
     for key in ("search", "test_search"):
-        for bad, line in (({"initial": -1, "local": 2}, f"{key}.initial = -1: accepted: a whole number >= 0"),
-                          ({"initial": 1, "local": 2.5}, f"{key}.local = 2.5: accepted"),
-                          ({"initial": 0, "local": 0}, f"{key}: initial + local = 0; accepted: at least one")):
+        for k in ("initial", "local"):
+            bad = cfg.copy()
+            OmegaConf.update(bad, f"{key}.{k}", -1)
             with pytest.raises(Refusal) as e:
-                check_search(key, OmegaConf.create(bad))
-            assert str(e.value).startswith(line) and e.value.line() == f"config error: {e.value}", str(e.value)
+                configs.check("identify", bad)
+            assert str(e.value).startswith(f"{key}.{k} = -1: accepted range [0, "), str(e.value)
+        with pytest.raises(Refusal) as e:
+            check_search(key, OmegaConf.create({"initial": 0, "local": 0}))
+        line = f"{key}: initial + local = 0; accepted: at least one"
+        assert str(e.value).startswith(line) and e.value.line() == f"config error: {e.value}", str(e.value)
         check_search(key, OmegaConf.create({"initial": 0, "local": 1}))

@@ -56,11 +56,8 @@ def check_n_jobs(value, key: str = "n_jobs", null: str = "") -> None:
 
 def check_search(key: str, s) -> None:
     """A search's budget (identify's `search`, its target=test's `test_search`): `initial` points of its design
-    and `local` evaluations of its local search, whole numbers >= 0, at least one evaluation in all."""
-    for k in ("initial", "local"):
-        x = s[k]
-        if isinstance(x, bool) or not isinstance(x, int) or x < 0:
-            raise Refusal(f"{key}.{k} = {x}: accepted: a whole number >= 0")
+    and `local` evaluations of its local search, at least one evaluation in all. What a rule of one key cannot
+    say: each count's type and range are its rule's (pipeline/frame/configs.py, `Search`), checked before."""
     if s.initial + s.local < 1:
         raise Refusal(f"{key}: initial + local = 0; accepted: at least one evaluation")
 
