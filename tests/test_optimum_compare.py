@@ -256,3 +256,19 @@ def test_a_bad_across_is_refused_with_its_key_and_range():
                                   params)
     cfg = OmegaConf.create({"compare": {"across": {"parameter": "d_x", "values": [0.05]}}})
     assert gsa_compare._across(cfg, _space(), np.array([0.005, 47000.0]), ["upper_frame"]) == []
+
+
+def test_the_advice_reads_the_stage_s_details_once_and_says_the_comparison_s_sentence():
+    """The advice's rating optimum (pipeline.sections.advice) reads details.json once, and gives the
+    comparison's own short sentence for the same details."""
+    from pipeline.sections import advice, optimum_compare
+
+    ctx = _ctx({**RUN, "oc_fx_max": 82.5}, -3.0)
+    ctx.files["details.json"]["optimum"] = {"values": {"upper_frame": 47000.0}, "held": {}}  # 93 % of its range
+    reads = []
+    read = ctx.json
+    ctx.json = lambda key, name: reads.append(name) or read(key, name)
+    said = advice._rating_optimum(ctx)
+    assert reads == ["details.json"]
+    assert said == optimum_compare.sentence(ctx, optimum_compare.facts(ctx), short=True)
+    assert "upper neck Fx+" in " ".join(said)

@@ -195,7 +195,7 @@ def _rating_optimum(ctx: Context) -> list[str]:
         return []
     words = joined(f"{glossary.parameter(k)} at {shown(o['values'][k], b[k][2])} of at most "
                    f"{shown(b[k][1], b[k][2])}" for k in pressed)
-    f = optimum_compare.facts(ctx)
+    f = optimum_compare.facts_of(ctx, m)  # the details.json read above, not a second read
     if f is None or not f["swaps"]:
         return [f"The rating of today's criteria wants another seat: its optimum on the response surface puts the "
                 f"{words} ({{sec:sensitivity}}). The rating's criteria are not the study's indicators; which "

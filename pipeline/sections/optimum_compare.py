@@ -24,14 +24,20 @@ def _value(v: float, unit: str) -> str:
 
 
 def facts(ctx: Context) -> dict | None:
-    """The comparison's numbers: the runs (by name), the far-end swap of each swapped parameter (its points lost,
-    the criterion losing most, the capping limits it breaks), the parameter's mean Morris effect signs on the
-    study's indicators and its matrix factor's signs, the rating's limits of the stage's severity (read from the
-    one details.json); None when the stage ran without a comparison."""
+    """The comparison's numbers (`facts_of`) from the sensitivity stage's details.json; None when the stage did
+    not run or ran without a comparison."""
     try:
         m = ctx.json("sensitivity", "details.json")
     except NotRun:
         return None
+    return facts_of(ctx, m)
+
+
+def facts_of(ctx: Context, m: dict) -> dict | None:
+    """The comparison's numbers from the stage's details `m` (its details.json, read by the caller): the runs (by
+    name), the far-end swap of each swapped parameter (its points lost, the criterion losing most, the capping
+    limits it breaks), the parameter's mean Morris effect signs on the study's indicators and its matrix factor's
+    signs, the rating's limits of the stage's severity; None when the stage ran without a comparison."""
     c = m.get("compare")
     if not c or not c.get("runs"):
         return None
