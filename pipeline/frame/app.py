@@ -74,9 +74,14 @@ def stage(config_name: str, *, check=None, app: str | None = None, output_key: s
 
 def pyplot():
     """matplotlib's pyplot on the Agg backend, imported when a figure is drawn (not for --help or a refusal)."""
+    import logging
+
     import matplotlib
 
     matplotlib.use("Agg")
+    # matplotlib's PDF and SVG writers subset fonts with fontTools, which logs every table it prunes at INFO:
+    # under Hydra's logging (INFO) that filled each stage's log; its warnings still show
+    logging.getLogger("fontTools").setLevel(logging.WARNING)
     import matplotlib.pyplot as plt
 
     return plt
