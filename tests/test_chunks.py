@@ -62,6 +62,13 @@ def test_cells_of_one_group_choice_are_composed_once(monkeypatch):
             for d in ("near", "far"):
                 composer(FIXED + [f"d_x={d}", f"headrest.contact.mu={mu}"])
     assert len(chunk._BASES) == 2
+    with initialize_config_dir(config_dir=CONF, version_base="1.3"):  # another chunk of the sweep, same worker
+        for n in (1, 2):
+            other = Composer("config", [f"hydra.sweep.subdir='.chunk{n}'"], GlobalHydra.instance().config_loader())
+            assert _plain(other(FIXED + ["d_x=far"])) == _plain(compose("config", overrides=FIXED + ["d_x=far"]))
+        assert len(chunk._BASES) == 2  # its own directory is the hydra node's, not the cell's config
+        Composer("config", ["hydra.job.chdir=true"], GlobalHydra.instance().config_loader())(FIXED + ["d_x=far"])
+        assert len(chunk._BASES) == 3  # a sweep-wide hydra override does tell compositions apart
 
 
 def test_chunks_hold_every_cell_once_and_keep_a_settled_state_together():
@@ -217,3 +224,21 @@ def test_a_bad_chunk_size_is_refused_with_one_line(tmp_path, value):
     lines = [ln for ln in p.stderr.splitlines() if ln.strip()]
     assert p.returncode == 2 and len(lines) == 1 and "chunk_size" in lines[0], p.stderr
     assert not (tmp_path / "m").exists()
+
+
+def test_a_failed_sweep_is_told_by_its_cause_not_by_a_warning_after_it():
+    from pipeline.runs.sweep import cause
+
+    log = textwrap.dedent("""\
+        [2026-12-24 10:00:00,000][HYDRA] Joblib.Parallel(n_jobs=2,backend=loky) is launching 4 jobs
+        Traceback (most recent call last):
+          File "chunk.py", line 1, in <module>
+        joblib.externals.loky.process_executor.TerminatedWorkerError: A worker process was killed (SIGKILL)
+        /usr/lib/python3.11/multiprocessing/resource_tracker.py:254: UserWarning: leaked semaphore objects
+          warnings.warn('resource_tracker: There appear to be %d '
+        """)
+    assert cause(log).startswith("joblib.externals.loky.process_executor.TerminatedWorkerError: A worker")
+    assert cause("config error: solver.dt = 0: accepted range (0, 1e-3] s\nUserWarning: x\n") \
+        .startswith("config error: solver.dt")
+    assert cause("[2026-12-24 10:00:00,000][HYDRA][INFO] - launching\nkilled\nDeprecationWarning: y\n") == "killed"
+    assert cause("") == "no message"
