@@ -31,7 +31,6 @@ from _common import show, write  # noqa: E402  (benchmarks/, the script's own fo
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
-CPU: dict = {}  # CPU seconds (user + system) of a wall's command and every process it waited for, by stage and code
 
 
 def stage_args(stage: str, tmp: Path, tag: str, a) -> list[str]:
@@ -43,8 +42,9 @@ def stage_args(stage: str, tmp: Path, tag: str, a) -> list[str]:
     return [f"output_dir={tmp / tag / stage}", f"extra=['cache.dir={cache}']", *more]
 
 
-def wall(stage: str, args: list[str], tmp: Path, root: Path = ROOT) -> float:
-    """The stage command's wall time, with the code of `root` (another checkout: the same stage before a change)."""
+def wall(stage: str, args: list[str], tmp: Path, root: Path = ROOT) -> tuple[float, float]:
+    """(wall, cpu) seconds of the stage command, with the code of `root` (another checkout: the same stage before a
+    change); cpu: user + system of the command and every process it waited for."""
     cmd = [sys.executable, "-m", f"pipeline.{stage}", *args, f"hydra.run.dir={tmp / 'hydra' / stage}"]
     env = dict(os.environ, PYTHONPATH=str(root) + os.pathsep + os.environ.get("PYTHONPATH", ""))
     r0, t0 = resource.getrusage(resource.RUSAGE_CHILDREN), time.perf_counter()
@@ -53,8 +53,7 @@ def wall(stage: str, args: list[str], tmp: Path, root: Path = ROOT) -> float:
     r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
     if p.returncode != 0:
         sys.exit(f"{' '.join(cmd)}\n{p.stderr[-3000:]}")
-    CPU[(stage, str(root))] = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
-    return dt
+    return dt, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
 
 
 def floor(stage: str, args: list[str]) -> tuple[float, int]:
@@ -118,13 +117,13 @@ def main(argv):
     with tempfile.TemporaryDirectory() as d:
         tmp = Path(d)
         for stage in stages:
-            w = wall(stage, stage_args(stage, tmp, "wall", a), tmp)
+            w, cpu = wall(stage, stage_args(stage, tmp, "wall", a), tmp)
             f, n = floor(stage, stage_args(stage, tmp, "floor", a)) if "--no-floor" not in argv else (float("nan"), 0)
             if before is not None:
-                wb = wall(stage, stage_args(stage, tmp, "before", a), tmp, before)
+                wb, cpu_b = wall(stage, stage_args(stage, tmp, "before", a), tmp, before)
                 res.update({f"{stage}_wall_before_s": wb, f"{stage}_efficiency_before": f / (wb * workers),
-                            f"{stage}_cpu_before_s": CPU[(stage, str(before))]})
-            res[f"{stage}_cpu_s"] = CPU[(stage, str(ROOT))]
+                            f"{stage}_cpu_before_s": cpu_b})
+            res[f"{stage}_cpu_s"] = cpu
             res.update({f"{stage}_cells": n, f"{stage}_wall_s": w, f"{stage}_floor_s": f,
                         f"{stage}_floor_s_per_cell": f / max(n, 1), f"{stage}_efficiency": f / (w * workers)})
             print(f"{stage}: {n} cells, wall {w:.1f} s, floor {f:.1f} s, efficiency {f / (w * workers):.2f}",
