@@ -35,12 +35,13 @@ from .layout import (  # the indices: compile-time constants of the compiled fun
     IS_ENERGY_EVERY, IS_EVERY, IS_I_HR0, IS_J_REC, IS_M, IS_N, IS_NO, IS_N_LAWS, IS_N_PULSE, IS_N_SETTLE, OK, SC_DT,
     SC_E_TOL, SC_G, SC_N_DAMP, SC_N_STOP_DAMP, SC_REC_C, SC_REC_K, SC_REC_M, SC_RELAX, SC_SETTLE_DT, SS_A_PREV,
     SS_DV, SS_E0_E, SS_E0_G, SS_E0_K, SS_EN_B, SS_EN_D, SS_EN_E, SS_EN_G, SS_EN_K, SS_EN_W, SS_ERR_A, SS_ERR_B,
-    SS_ERR_I, SS_FIRST_CONTACT, SS_HAS_E0, SS_HAS_PREV, SS_MX_PREV, SS_M_REC, SS_QP, SS_WC, SS_WP,
+    SS_ERR_I, SS_FIRST_CONTACT, SS_HAS_E0, SS_HAS_PREV, SS_MX_PREV, SS_M_REC, SS_M_REC_REACH, SS_QP, SS_WC,
+    SS_WP,
 )
 
 # the layout this kernel was compiled for: numba's disk cache follows this file only, so a change of
 # models/layout.py must come with a change here (update the digest; the kernel then recompiles)
-LAYOUT_DIGEST = "6ed124ccb08dbac6"
+LAYOUT_DIGEST = "b21db229bf79bf19"
 if layout.digest() != LAYOUT_DIGEST:
     raise ImportError(f"models/layout.py changed (digest {layout.digest()}): set models/kernel.py LAYOUT_DIGEST to it, "
                       "so that numba recompiles the kernel with the new layout")
@@ -300,6 +301,8 @@ def _joint_torques(q, qd, tau, F, I, S, W):
     rk, rm = sc[SC_REC_K], sc[SC_REC_M]
     qp = ss[SS_QP]
     m_el = rk * (q[j_rec] - qp)
+    if abs(m_el) > ss[SS_M_REC_REACH]:  # the largest trial moment: the yields this run never read (layout.SS)
+        ss[SS_M_REC_REACH] = abs(m_el)
     if abs(m_el) > rm:
         m_el = math.copysign(rm, m_el)
         qp = q[j_rec] - m_el / rk

@@ -59,9 +59,11 @@ NB = len(ALL)
 SC = ("rec_k", "rec_m", "rec_c", "n_damp", "n_stop_damp", "relax", "g", "e_tol", "settle_dt", "dt")
 # int scalars (I block "iscal")
 IS = ("n", "m", "no", "j_rec", "n_laws", "every", "energy_every", "n_pulse", "i_hr0", "n_settle")
-# state scalars (S block "sscal")
+# state scalars (S block "sscal"); m_rec_reach: the largest elastic trial moment |k (q - q_plastic)| the recliner
+# has reached (before its yield cap), so a run knows which yield moments it never read (pipeline/runs/cache.py)
 SS = ("qp", "wp", "wc", "mx_prev", "a_prev", "has_prev", "dv", "e0_k", "e0_g", "e0_e", "has_e0",
-      "en_k", "en_g", "en_e", "en_w", "en_d", "en_b", "first_contact", "err_a", "err_b", "err_i", "m_rec")
+      "en_k", "en_g", "en_e", "en_w", "en_d", "en_b", "first_contact", "err_a", "err_b", "err_i", "m_rec",
+      "m_rec_reach")
 EN_KEYS = ("energy_kinetic", "energy_gravity", "energy_elastic", "work_pulse", "energy_dissipated",
            "energy_balance")
 
@@ -222,6 +224,7 @@ SS_ERR_A = 18
 SS_ERR_B = 19
 SS_ERR_I = 20
 SS_M_REC = 21
+SS_M_REC_REACH = 22
 
 
 def _check() -> None:

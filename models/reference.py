@@ -109,6 +109,7 @@ class ReferenceStep:
         lj = occ.limb_joints
         tau[lj] = -occ.limb_k * (q[lj] - sc.limb_q0) - occ.limb_c * qd[lj]
         seat = sc.seat
+        ss[g["m_rec_reach"]] = max(ss[g["m_rec_reach"]], abs(seat.recliner_k * (q[sc.j_rec] - ss[g["qp"]])))
         tau[sc.j_rec], m_rec, qp = recliner(q[sc.j_rec], qd[sc.j_rec], ss[g["qp"]], seat.recliner_k,
                                             seat.recliner_m, seat.recliner_c)
         ss[g["qp"]], ss[g["m_rec"]] = qp, m_rec

@@ -147,3 +147,42 @@ def test_a_settled_state_that_does_not_fit_is_settled_again(tmp_path):
     alone, _ = cached_simulation(make_cfg(*SHORT, "d_x=near"), tmp_path, enabled=False)
     assert not hit and b["indicators"] == alone["indicators"]
     assert len(joblib.load(f)["q"]) == len(state["q"])  # stored again, whole
+
+
+def test_the_settling_reads_the_recliner_yield_only_where_the_recliner_yields():
+    """cache.SETTLE_ELASTIC: a settling whose recliner stays elastic is the same, bit for bit, at every yield moment
+    at least its largest trial moment; a yield moment below that moment changes it."""
+    import numpy as np
+
+    from models.scene import Scene
+
+    scene = Scene(make_cfg(*SHORT, "k_joint=soft"))
+    soft = scene.settle()
+    reach = cache_mod.recliner_reach(scene, soft)
+    assert 10.0 < reach < 700.0  # the occupant's weight loads the recliner, far below the study's soft yield
+    for other in (("k_joint=stiff",), (f"design.k_joint.yield_moment={reach!r}",)):
+        st = Scene(make_cfg(*SHORT, *other)).settle()
+        for k in ("q", "qd", "S"):
+            assert np.array_equal(st[k], soft[k]), (other, k)
+    low = Scene(make_cfg(*SHORT, f"design.k_joint.yield_moment={0.5 * reach:.6f}")).settle()
+    assert not np.array_equal(low["q"], soft["q"])
+
+
+def test_runs_that_differ_only_in_the_recliner_yield_share_an_elastic_settling(tmp_path):
+    stiff, _ = cached_simulation(make_cfg(*SHORT, "k_joint=stiff"), tmp_path)
+    soft, _ = cached_simulation(make_cfg(*SHORT, "k_joint=soft"), tmp_path)
+    assert len(_settle_files(tmp_path)) == 1 and len(_entry_files(tmp_path)) == 2
+    alone, _ = cached_simulation(make_cfg(*SHORT, "k_joint=soft"), tmp_path, enabled=False)
+    assert soft["channels"].equals(alone["channels"]) and soft["indicators"] == alone["indicators"]
+    # a recliner that yields while settling settles alone, and keeps its state to its own yield moment
+    low = make_cfg(*SHORT, "design.k_joint.yield_moment=20")
+    yielded, _ = cached_simulation(low, tmp_path)
+    assert len(_settle_files(tmp_path)) == 2
+    alone, _ = cached_simulation(low, tmp_path, enabled=False)
+    assert yielded["channels"].equals(alone["channels"])
+    assert not yielded["channels"].equals(soft["channels"])
+    again, _ = cached_simulation(make_cfg(*SHORT, "d_x=near", "design.k_joint.yield_moment=20"), tmp_path)
+    assert len(_settle_files(tmp_path)) == 2  # resumed from its own
+    alone, _ = cached_simulation(make_cfg(*SHORT, "d_x=near", "design.k_joint.yield_moment=20"), tmp_path,
+                                 enabled=False)
+    assert again["channels"].equals(alone["channels"])

@@ -75,16 +75,18 @@ def test_chunks_hold_every_cell_once_and_keep_a_settled_state_together():
     from pipeline.study.design import CELLS
 
     groups = [json.dumps(settling_read(c.overrides)) for c in CELLS]
-    assert len(set(groups)) == 8  # near and far settle alike (the headrest is placed after settling)
+    # near and far settle alike (the headrest is placed after settling), and so do the two recliners, whose
+    # settling stays elastic within both yield moments
+    assert len(set(groups)) == 4
     for size in (1, 2, 3, 4, 5, 16, 40):
         chunks = cs.plan(groups, size)
         assert sorted(i for c in chunks for i in c) == list(range(16)) and max(map(len, chunks)) <= size
-        if size % 2 == 0:  # room for whole groups: no group split
+        if size % 4 == 0:  # room for whole groups: no group split
             assert all(len({groups[i] for i in c} & {groups[j] for j in d}) == 0
                        for a, c in enumerate(chunks) for d in chunks[a + 1:])
     assert settling_read(["d_x=far", "design.d_x.distance=0.1", "pulse.duration=0.1", "+pulse.scale=0.9",
-                          "solver.duration=0.2", "k_joint=soft", "solver.dt=1e-5"]) == ["k_joint=soft",
-                                                                                         "solver.dt=1e-5"]
+                          "solver.duration=0.2", "k_joint=soft", "design.k_joint.yield_moment=900",
+                          "k_upper=stiff", "solver.dt=1e-5"]) == ["k_upper=stiff", "solver.dt=1e-5"]
 
 
 def test_the_chunk_size_follows_the_cells_and_the_workers():

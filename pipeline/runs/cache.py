@@ -110,13 +110,30 @@ def _digest(payload: dict) -> str:
 SETTLE_FREE = {"design": ("d_x",), "pulse": None, "solver": ("duration", "sample_rate"), "filters": None}
 
 
-def settle_key(sim: dict) -> dict:
+# Keys the settling reads only where the recliner yields (models/kernel.py caps the recliner's moment at the
+# yield moment and reads it nowhere else): a settling whose recliner stayed elastic, its largest trial moment (the
+# kernel's state scalar m_rec_reach) within the yield, is the settling of every run that differs from it only here
+# and whose yield moment is at least that moment (tests/test_cache.py checks it bit for bit).
+SETTLE_ELASTIC = {"design": ("k_joint",)}
+
+
+def settle_key(sim: dict, elastic: bool = False) -> dict:
+    """The settling's cache key: `sim` without the keys the settling does not read (SETTLE_FREE); with `elastic`,
+    also without those it reads only where the recliner yields (SETTLE_ELASTIC)."""
     key = {}
     for k, v in sim.items():
         if k in SETTLE_FREE and SETTLE_FREE[k] is None:
             continue
-        key[k] = {kk: vv for kk, vv in v.items() if kk not in (SETTLE_FREE.get(k) or ())}
+        drop = (*(SETTLE_FREE.get(k) or ()), *((SETTLE_ELASTIC.get(k) or ()) if elastic else ()))
+        key[k] = {kk: vv for kk, vv in v.items() if kk not in drop}
     return key
+
+
+def recliner_reach(scene, state: dict) -> float:
+    """The largest trial moment of the recliner (N m) in the settling that ended in `state`."""
+    from models import layout as lay
+
+    return float(lay.view(state["S"], scene.I, "sscal")[lay.SS.index("m_rec_reach")])
 
 
 def _settled(key: dict, state, code: str):
@@ -126,7 +143,8 @@ def _settled(key: dict, state, code: str):
 
 def _simulate(sim: dict, code: str, location=None, cfg=None) -> dict:
     """Run one sled simulation from its plain config (`code` only keys the cache). With a cache `location`,
-    the settling is shared with runs that differ only in SETTLE_FREE keys: a stored settled state is resumed
+    the settling is shared with runs that differ only in SETTLE_FREE keys, and in SETTLE_ELASTIC keys while the
+    recliner stays elastic (_run_settled): a stored settled state is resumed
     from (bit-identical to settling again), and a run that settles stores its state once it has succeeded, so
     a failed run leaves nothing behind. `sim` is a valid config (checked at the stage's edge); `cfg`: the composed
     config it was taken from (saves building a config from `sim` again; not part of the cache key, it holds the
@@ -137,21 +155,38 @@ def _simulate(sim: dict, code: str, location=None, cfg=None) -> dict:
     if location is None:
         result = scene.run()
     else:
-        fn = memory(location).cache(_settled, ignore=["state"])
-        key = settle_key(sim)
-        result = None
-        if fn.check_call_in_cache(key, None, code):
-            try:
-                result = scene.run(settled=fn(key, None, code))
-            except (KeyError, ValueError, TypeError):  # an entry that does not fit: settle again
-                scene = Scene(OmegaConf.create(sim) if cfg is None else cfg)
-        if result is None:
-            result = scene.run()
-            fn.call(key, scene.settled_state, code)
+        result = _run_settled(scene, sim, code, memory(location).cache(_settled, ignore=["state"]), cfg)
     payload = dict(indicators=result.indicators, channels=result.channels, q_occ=result.q_occ,
                    q_seat=result.q_seat, settled=result.settled)
     payload["sha256"] = _digest(payload)
     return payload
+
+
+def _run_settled(scene, sim: dict, code: str, fn, cfg):
+    """The run, resumed from a stored settled state where one holds for it: one stored by a run whose recliner
+    stayed elastic within this run's yield moment (under the key without SETTLE_ELASTIC), else one of this run's
+    own settle key. A run that settles stores its state under the first key if its recliner stayed elastic (the
+    states of all the yields it holds for are that one, bit for bit), else under its own."""
+    from models.scene import Scene
+
+    m_yield = float(sim["design"]["k_joint"]["yield_moment"])
+    own, elastic = settle_key(sim), settle_key(sim, elastic=True)
+    for key in (elastic, own):
+        if not fn.check_call_in_cache(key, None, code):
+            continue
+        state = fn(key, None, code)
+        try:
+            if key is elastic and not recliner_reach(scene, state) <= m_yield:
+                continue  # that settling stayed elastic, but reached more than this run's yield
+            return scene.run(settled=state)
+        except (KeyError, ValueError, TypeError, IndexError):  # an entry that does not fit: settle again
+            scene = Scene(OmegaConf.create(sim) if cfg is None else cfg)
+    result = scene.run()
+    # a run that settles here found no state that holds for it (or one that did not fit): an elastic settling
+    # would have found the elastic key's state, which is its own bit for bit, had one been stored
+    yielded = recliner_reach(scene, scene.settled_state) > m_yield  # its state is its yield moment's alone
+    fn.call(own if yielded else elastic, scene.settled_state, code)
+    return result
 
 
 def memory(location):

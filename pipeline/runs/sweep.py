@@ -98,9 +98,12 @@ def _package(group: str) -> str:
 
 def settling_read(overrides) -> list[str]:
     """The overrides of a cell that its settling reads: without those of keys the settled state is shared over
-    (pipeline.runs.cache.SETTLE_FREE; a config group's choice counts by the keys it sets). Cells with the same
-    list share a settled state."""
-    from pipeline.runs.cache import SETTLE_FREE
+    (pipeline.runs.cache.SETTLE_FREE, and SETTLE_ELASTIC, shared while the recliner stays elastic; a config
+    group's choice counts by the keys it sets). Cells with the same list can share a settled state."""
+    from pipeline.runs.cache import SETTLE_ELASTIC, SETTLE_FREE
+
+    shared = {k: (None if v is None else (*v, *SETTLE_ELASTIC.get(k, ()))) for k, v in SETTLE_FREE.items()}
+    shared.update({k: v for k, v in SETTLE_ELASTIC.items() if k not in shared})
 
     kept = []
     for o in overrides:
@@ -108,7 +111,7 @@ def settling_read(overrides) -> list[str]:
         if "." not in key and (ROOT / "conf" / key).is_dir():
             key = _package(key)
         top, _, rest = key.partition(".")
-        if top in SETTLE_FREE and (SETTLE_FREE[top] is None or rest.split(".")[0] in SETTLE_FREE[top]):
+        if top in shared and (shared[top] is None or rest.split(".")[0] in shared[top]):
             continue
         kept.append(str(o))
     return kept
