@@ -12,9 +12,7 @@ import json
 import sys
 from pathlib import Path
 
-from pipeline.frame.digest import ROOT, digest
-
-__all__ = ["ROOT", "digest", "main"]
+from pipeline.frame.digest import digest
 
 
 def main(argv: list[str]) -> None:

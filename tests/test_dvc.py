@@ -59,20 +59,20 @@ def test_the_sled_inputs_are_listed_once_and_plots_go_under_outputs():
 
 
 def test_the_digest_changes_with_a_file_and_not_with_python_caches(tmp_path):
-    from pipeline import inputs
+    from pipeline.frame.digest import ROOT as real
+    from pipeline.frame.digest import digest
 
-    before = inputs.digest("sled_inputs")
+    before = digest("sled_inputs")
     assert any(d["path"] == "conf/k_joint/soft.yaml" for d in before)
     assert not any("__pycache__" in d["path"] or d["path"].endswith(".pyc") for d in before)
-    real = inputs.ROOT
     copy = tmp_path / "repo"
     shutil.copytree(real, copy, ignore=shutil.ignore_patterns(".venv", "outputs", ".git", ".dvc"))
-    assert inputs.digest("sled_inputs", copy) == before
+    assert digest("sled_inputs", copy) == before
     (copy / "models" / "__pycache__").mkdir(exist_ok=True)
     (copy / "models" / "__pycache__" / "x.cpython-311.pyc").write_bytes(b"changes on every import")
-    assert inputs.digest("sled_inputs", copy) == before
+    assert digest("sled_inputs", copy) == before
     (copy / "conf" / "k_joint" / "soft.yaml").write_text((copy / "conf" / "k_joint" / "soft.yaml").read_text() + "#\n")
-    assert inputs.digest("sled_inputs", copy) != before
+    assert digest("sled_inputs", copy) != before
 
 
 def _reuse_compiled_kernel(repo):
