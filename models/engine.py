@@ -17,3 +17,27 @@ def _quiet_import():
 
 
 pb = _quiet_import()
+
+_CLIENT: dict = {}  # process id -> the process's physics client for sled runs (models/pump.py)
+
+
+def world() -> int:
+    """The process's physics client (DIRECT) with an empty world, for one sled run: connected once a process and
+    reset for each further run (a new physics server cost a run 7-50 ms here). `resetSimulation` keeps the engine
+    parameters, so a run sets every one it uses; each run's results are bit-identical to those in a fresh client
+    (tests/test_engine_reuse.py). A run that fails calls `drop()`: the next one starts a new server."""
+    cid = _CLIENT.get(os.getpid())
+    if cid is not None and pb.isConnected(cid):
+        pb.resetSimulation(physicsClientId=cid)
+        return cid
+    _CLIENT.clear()  # a client inherited from a parent process is not ours
+    cid = pb.connect(pb.DIRECT)
+    _CLIENT[os.getpid()] = cid
+    return cid
+
+
+def drop() -> None:
+    """Disconnect the process's sled-run client (after a failed run, or to free it)."""
+    cid = _CLIENT.pop(os.getpid(), None)
+    if cid is not None and pb.isConnected(cid):
+        pb.disconnect(cid)

@@ -57,7 +57,7 @@ def run(scene, settled=None, settle_only=False, step=None):
     `step`: the controllers with the kernel's `step` signature (models.reference.ReferenceStep, a test's twin);
     by default the compiled kernel, called through `kernel.advance`, which makes the same calls of `step` with
     the schedule's arguments worked out inside (fewer arguments to pass a step)."""
-    from .engine import pb
+    from .engine import drop, pb, world
 
     T = scene.tree
     n = T.n
@@ -65,8 +65,9 @@ def run(scene, settled=None, settle_only=False, step=None):
     REC = np.zeros(scene.rec_shape)
     n_settle, n_pulse = scene.n_settle, scene.n_pulse
     g = scene.g
-    cid = pb.connect(pb.DIRECT)
+    cid = world()  # the process's client, its world emptied
     scene.client = cid
+    ok = False
     timing = scene.timing = {"settle_steps": 0, "pulse_steps": 0, "settle_s": 0.0, "pulse_s": 0.0}
     try:
         pb.setPhysicsEngineParameter(fixedTimeStep=scene.settle_dt, numSubSteps=0, deterministicOverlappingPairs=1,
@@ -105,6 +106,7 @@ def run(scene, settled=None, settle_only=False, step=None):
         fr = _settle_check(scene, q, qd)
         settled_state = dict(q=q.copy(), qd=qd.copy(), S=S.copy())
         if settle_only:
+            ok = True
             return settled_state
         if settled is None:
             inertia(T.iyy)  # the true inertias for the pulse
@@ -117,8 +119,11 @@ def run(scene, settled=None, settle_only=False, step=None):
         _steps(scene, pb, cid, body, idx, range(n_settle, n_settle + n_pulse + 2), q, qd, arrays, step,
                read_first=False, field=scene.pulse_a)
         timing["pulse_s"], timing["pulse_steps"] = time.perf_counter() - t0, n_pulse + 2
+        ok = True
     finally:
-        scene.close()
+        scene.client = None  # the client is the process's: the scene lets go of it
+        if not ok:  # an error (or an interrupt) mid-run: the next run starts in a new physics server
+            drop()
     scene.settled_state = settled_state
     from .record import finish
 
