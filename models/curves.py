@@ -80,8 +80,28 @@ def series(*curves: Curve, f_max: float | None = None, n: int = 200) -> Curve:
     return Curve(d[keep], f[keep])
 
 
+_SHARES: dict = {}  # winkler_share's laws solved in this process, by their inputs' values (the newest 64)
+
+
 def winkler_share(total: Curve, gaps, step: float = 1e-3, x_end: float | None = None,
                   smooth: float = 0.2) -> Curve:
+    """`_winkler_share`, solved once a process for each distinct input (the cells of a sweep share their
+    headrest and head): its arrays read-only, so that no scene changes another's."""
+    key = (np.asarray(total.x, float).tobytes(), np.asarray(total.y, float).tobytes(),
+           tuple(float(g) for g in gaps), float(step), None if x_end is None else float(x_end), float(smooth))
+    law = _SHARES.get(key)
+    if law is None:
+        law = _winkler_share(total, gaps, step, x_end, smooth)
+        for a in (law.x, law.y):
+            a.setflags(write=False)
+        while len(_SHARES) >= 64:
+            _SHARES.pop(next(iter(_SHARES)))
+        _SHARES[key] = law
+    return law
+
+
+def _winkler_share(total: Curve, gaps, step: float = 1e-3, x_end: float | None = None,
+                   smooth: float = 0.2) -> Curve:
     """The law of one of several equal contact points of a rigid body pressed into a foam layer (a Winkler
     foundation), such that pressing the body straight in gives `total`.
 

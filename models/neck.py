@@ -64,17 +64,45 @@ def roles(cfg) -> tuple[int, int]:
 
 
 def moment_curve(c) -> Curve:
-    return Curve.from_points(np.radians(list(c.angle_deg)), list(c.moment_Nm))
+    return _moment(c.angle_deg, c.moment_Nm)
+
+
+def _moment(angle_deg, moment_Nm) -> Curve:
+    return Curve.from_points(np.radians(list(angle_deg)), list(moment_Nm))
+
+
+_LAWS: dict = {}  # joint_laws' results in this process, by the values they are built from (the newest 32)
 
 
 def joint_laws(cfg):
-    """Bank of the joint laws (restoring moment as a function of joint angle, in layout order) and the stops."""
+    """Bank of the joint laws (restoring moment as a function of joint angle, in layout order) and the stops.
+    Built once a process for each distinct neck (the cells of a sweep share theirs): arrays read-only, so that no
+    scene changes another's."""
+    joints = layout(cfg)
+    used = dict.fromkeys(j.law for j in joints)
+    k_stop = cfg.stop_stiffness
+    laws = {name: tuple((tuple(cfg.laws[name][side].angle_deg), tuple(cfg.laws[name][side].moment_Nm))
+                        for side in ("flexion", "extension")) for name in used}
+    key = (tuple(joints), k_stop, tuple(laws.items()))
+    out = _LAWS.get(key)
+    if out is None:
+        out = _joint_laws(joints, laws, k_stop)
+        bank = out[0]
+        for a in [out[1], out[2], *(v for v in vars(bank).values() if isinstance(v, np.ndarray)),
+                  *(a for t in bank.tables for a in t)]:
+            a.setflags(write=False)
+        while len(_LAWS) >= 32:
+            _LAWS.pop(next(iter(_LAWS)))
+        _LAWS[key] = out
+    return out
+
+
+def _joint_laws(joints, laws, k_stop):
     tables, lo, hi = [], [], []
-    for j in layout(cfg):
-        law = cfg.laws[j.law]
-        tables.append(two_sided(moment_curve(law.flexion), moment_curve(law.extension),
-                                k_stop_pos=cfg.stop_stiffness, x_stop_pos=j.flex,
-                                k_stop_neg=cfg.stop_stiffness, x_stop_neg=j.ext))
+    for j in joints:
+        (fa, fm), (ea, em) = laws[j.law]
+        tables.append(two_sided(_moment(fa, fm), _moment(ea, em), k_stop_pos=k_stop, x_stop_pos=j.flex,
+                                k_stop_neg=k_stop, x_stop_neg=j.ext))
         lo.append(-j.ext)
         hi.append(j.flex)
     return Bank(tables), np.array(lo), np.array(hi)

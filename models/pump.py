@@ -142,18 +142,24 @@ def _steps(scene, pb, cid, body, idx, steps, q, qd, arrays, step, read_first, fi
     if step is not None:  # the controllers of a test or the plain numpy twin: the plain schedule
         return _steps_plain(scene, pb, cid, body, idx, steps, q, qd, arrays, step, read_first, field)
     advance = kn.advance
+    tl = tau.tolist
+    n_settle, h = scene.n_settle, (scene.settle_dt if first < scene.n_settle else scene.dt)
+    # the field's x component by step as Python floats (the same doubles the engine got from numpy before)
+    gx = None if field is None else (-field[:len(steps)]).tolist()
+    skip = not read_first
     for i in steps:
-        if read_first or i != first:
+        if skip:  # the first step uses the state just read
+            skip = False
+        else:
             js = get(body, idx, cid)
             q[:] = [x[0] for x in js]
             qd[:] = [x[1] for x in js]
         code = advance(i, q, qd, F, I, S, W, tau, REC)
         if code:
-            k = i - scene.n_settle
-            raise _error(scene, code, k, scene.dt if k >= 0 else scene.settle_dt, S, I)
-        setm(body, idx, TORQUE, forces=tau.tolist(), physicsClientId=cid)
-        if field is not None:
-            setg(-field[i - first], 0.0, g, cid)
+            raise _error(scene, code, i - n_settle, h, S, I)
+        setm(body, idx, TORQUE, forces=tl(), physicsClientId=cid)
+        if gx is not None:
+            setg(gx[i - first], 0.0, g, cid)
         stepsim(cid)
 
 

@@ -21,6 +21,7 @@ from . import headrest as hr
 from . import layout as lay
 from . import neck as neckmod
 from . import occupant as occmod
+from . import plain as plainmod
 from . import pulse as pulsemod
 from . import seatback as seatmod
 from .errors import ConfigError
@@ -53,6 +54,8 @@ def _pairs(specs, circles) -> ct.Pairs:
     )
 
 
+BUILD_READS = ("solver", "pulse", "occupant", "neck", "seatback", "design", "headrest")  # the groups the build reads
+
 _LAST: list = []  # [(content key, Scene)]: the scene `scene_of` built last
 
 
@@ -70,7 +73,7 @@ def scene_of(cfg) -> "Scene":
     except Exception:  # noqa: BLE001  (a config OmegaConf cannot take as a whole: its own scene)
         return Scene(cfg)
     if not (_LAST and _LAST[0][0] == key):
-        _LAST[:] = [(key, Scene(cfg))]
+        _LAST[:] = [(key, Scene(cfg, plain=plain))]
     scene = _LAST[0][1]
     scene.cfg = cfg  # the caller's config object (of the same content)
     return scene
@@ -80,8 +83,10 @@ class Scene:
     """The built scene of a valid config: `cfg` is taken as given (the stage's edge validated it once; code that
     builds a scene from an unchecked config calls models.schema.validate first)."""
 
-    def __init__(self, cfg):
-        self.cfg = cfg
+    def __init__(self, cfg, plain=None):
+        """`plain`: the config's `OmegaConf.to_container(resolve=True)` if the caller has it (`scene_of`)."""
+        self.cfg = cfg  # the caller's config; the build reads its plain view (models/plain.py)
+        cfg = plainmod.view(cfg, BUILD_READS, plain)
         s = cfg.solver
         self.dt, self.g = float(s.dt), float(s.gravity)
         self.settle_dt = float(s.settle_dt)
@@ -136,12 +141,12 @@ class Scene:
         self.law_ku = np.concatenate([np.zeros(nn), [t["ku"] for t in self.seat.terms], np.zeros(m)])
         self.settle_iyy = self._settle_inertia()
         self._check_steps(cfg)
-        self._pack()
+        self._pack(cfg)
         self.client = None
 
     # ------------------------------------------------------------------ arrays of the kernel
-    def _pack(self):
-        T, p, occ, cfg = self.tree, self.pairs, self.occ, self.cfg
+    def _pack(self, cfg):
+        T, p, occ = self.tree, self.pairs, self.occ
         n, m = T.n, p.m
         L = lay.Layout()
         for name, v in (("mass", T.mass), ("iyy", T.iyy), ("off_x", T.off_x), ("off_z", T.off_z),

@@ -17,6 +17,7 @@ GAPS = [0.0, 0.001, 0.004, 0.009, 0.016, 0.025]
 def _law(where, monkeypatch):
     monkeypatch.setattr(curves, "LAW_CACHE", where)
     curves._kept_solver.cache_clear()
+    curves._SHARES.clear()  # the process's own memo of solved laws: solve (or read back) here
     try:
         return curves.winkler_share(TOTAL, GAPS)
     finally:
