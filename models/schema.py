@@ -16,9 +16,9 @@ from functools import lru_cache
 from typing import Dict, List, Optional
 
 from hydra.core.config_store import ConfigStore
-from omegaconf import MISSING, DictConfig, ListConfig
+from omegaconf import MISSING, DictConfig, ListConfig, OmegaConf
 
-from . import neck, occupant, pulse, seatback
+from . import neck, occupant, plain, pulse, seatback
 from .constraints import GroupOption, Interval, OneOf, RisingCurve, WholeNumber, non_negative, positive
 from .errors import ConfigError
 from .filters import CFC_CLASSES
@@ -500,9 +500,23 @@ def _solver_and_filters(cfg) -> None:
             raise ConfigError(f"filters.{k} = {n}: needs solver.sample_rate > {4.155 * n:g} Hz (is {s.sample_rate:g})")
 
 
+def _values(cfg):
+    """A whole OmegaConf config as its plain view (models/plain.py: the same values, read some twenty times
+    faster); a config with a missing or unresolvable value as it is (reading it there raises OmegaConf's own
+    error, as before), and any other config as it is."""
+    if not isinstance(cfg, DictConfig):
+        return cfg
+    try:
+        c = OmegaConf.to_container(cfg, resolve=True, throw_on_missing=True)
+    except Exception:  # noqa: BLE001
+        return cfg
+    return plain.view(cfg, list(c), c)
+
+
 def validate(cfg) -> None:
     """Raise ConfigError on the first non-physical value of a composed config (OmegaConf or dataclass): each
     key's rule (RULES), then what keys must satisfy together, beside the physics each check guards."""
+    cfg = _values(cfg)
     msg = check_node(Config, cfg)
     if msg:
         raise ConfigError(msg)
