@@ -18,26 +18,35 @@ def _quiet_import():
 
 pb = _quiet_import()
 
-_CLIENT: dict = {}  # process id -> the process's physics client for sled runs (models/pump.py)
+_CLIENT: dict = {}  # (process id, thread id) -> that thread's physics client for sled runs (models/pump.py)
+
+
+def _slot():
+    import threading
+
+    return os.getpid(), threading.get_ident()
 
 
 def world() -> int:
-    """The process's physics client (DIRECT) with an empty world, for one sled run: connected once a process and
-    reset for each further run (a new physics server cost a run 7-50 ms here). `resetSimulation` keeps the engine
-    parameters, so a run sets every one it uses; each run's results are bit-identical to those in a fresh client
-    (tests/test_engine_reuse.py). A run that fails calls `drop()`: the next one starts a new server."""
-    cid = _CLIENT.get(os.getpid())
+    """This thread's physics client (DIRECT) with an empty world, for one sled run: connected once a process (and
+    thread: runs in threads side by side never share a world) and reset for each further run (a new physics
+    server cost a run 7-50 ms here). `resetSimulation` keeps the engine parameters, so a run sets every one it
+    uses; each run's results are bit-identical to those in a fresh client (tests/test_engine_reuse.py). A run
+    that fails calls `drop()`: the next one starts a new server."""
+    slot = _slot()
+    cid = _CLIENT.get(slot)
     if cid is not None and pb.isConnected(cid):
         pb.resetSimulation(physicsClientId=cid)
         return cid
-    _CLIENT.clear()  # a client inherited from a parent process is not ours
+    for k in [k for k in _CLIENT if k[0] != slot[0]]:  # clients inherited from a parent process are not ours
+        del _CLIENT[k]
     cid = pb.connect(pb.DIRECT)
-    _CLIENT[os.getpid()] = cid
+    _CLIENT[slot] = cid
     return cid
 
 
 def drop() -> None:
-    """Disconnect the process's sled-run client (after a failed run, or to free it)."""
-    cid = _CLIENT.pop(os.getpid(), None)
+    """Disconnect this thread's sled-run client (after a failed run, or to free it)."""
+    cid = _CLIENT.pop(_slot(), None)
     if cid is not None and pb.isConnected(cid):
         pb.disconnect(cid)

@@ -1,7 +1,6 @@
 """The process's one physics client (models/engine.world), reset between sled runs, gives every run the results
 of a run in a new physics server, bit for bit, whatever ran in it before; a run that fails leaves no client
 behind (the next one starts a new server)."""
-import os
 
 import numpy as np
 import pytest
@@ -33,11 +32,11 @@ def _same(r1, r2):
 def test_a_reused_client_gives_the_channels_of_a_fresh_one():
     engine.drop()
     fresh = _run(*A)  # in a new physics server
-    cid = engine._CLIENT.get(os.getpid())
+    cid = engine._CLIENT.get(engine._slot())
     assert cid is not None and pb.isConnected(cid)
     _run(*B)  # another cell in between: other bodies, step, gravity and pulse
     again = _run(*A)
-    assert engine._CLIENT.get(os.getpid()) == cid  # the same client, reset
+    assert engine._CLIENT.get(engine._slot()) == cid  # the same client, reset
     _same(fresh, again)
 
 
@@ -51,5 +50,16 @@ def test_a_failed_run_drops_the_client_and_the_next_starts_clean():
 
     with pytest.raises(RuntimeError, match="controller failed"):
         Scene(cfg).run(step=broken)
-    assert engine._CLIENT == {}  # dropped: not left connected with a half-run world
+    assert engine._slot() not in engine._CLIENT  # dropped: not left connected with a half-run world
     _same(ref, Scene(cfg).run())
+
+
+def test_runs_in_threads_side_by_side_each_have_their_own_world():
+    from concurrent.futures import ThreadPoolExecutor
+
+    cfgs = [make_cfg(*o) for o in (A, B)]
+    ref = [Scene(c).run() for c in cfgs]
+    with ThreadPoolExecutor(2) as ex:  # at once: a shared world would mix the two multibodies
+        got = list(ex.map(lambda c: Scene(c).run(), cfgs))
+    for r1, r2 in zip(ref, got):
+        _same(r1, r2)
