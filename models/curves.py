@@ -95,7 +95,7 @@ def winkler_share(total: Curve, gaps, step: float = 1e-3, x_end: float | None = 
         for a in (law.x, law.y):
             a.setflags(write=False)
         while len(_SHARES) >= 64:
-            _SHARES.pop(next(iter(_SHARES)))
+            _SHARES.pop(next(iter(_SHARES)), None)
         _SHARES[key] = law
     return law
 

@@ -92,7 +92,7 @@ def joint_laws(cfg):
                   *(a for t in bank.tables for a in t)]:
             a.setflags(write=False)
         while len(_LAWS) >= 32:
-            _LAWS.pop(next(iter(_LAWS)))
+            _LAWS.pop(next(iter(_LAWS)), None)
         _LAWS[key] = out
     return out
 
