@@ -57,7 +57,7 @@ def run(scene, settled=None, settle_only=False, step=None):
     `step`: the controllers with the kernel's `step` signature (models.reference.ReferenceStep, a test's twin);
     by default the compiled kernel, called through `kernel.advance`, which makes the same calls of `step` with
     the schedule's arguments worked out inside (fewer arguments to pass a step)."""
-    from .engine import pb
+    from .engine import drop, pb, world
 
     T = scene.tree
     n = T.n
@@ -65,8 +65,9 @@ def run(scene, settled=None, settle_only=False, step=None):
     REC = np.zeros(scene.rec_shape)
     n_settle, n_pulse = scene.n_settle, scene.n_pulse
     g = scene.g
-    cid = pb.connect(pb.DIRECT)
+    cid = world()  # the process's client, its world emptied
     scene.client = cid
+    ok = False
     timing = scene.timing = {"settle_steps": 0, "pulse_steps": 0, "settle_s": 0.0, "pulse_s": 0.0}
     try:
         pb.setPhysicsEngineParameter(fixedTimeStep=scene.settle_dt, numSubSteps=0, deterministicOverlappingPairs=1,
@@ -105,6 +106,7 @@ def run(scene, settled=None, settle_only=False, step=None):
         fr = _settle_check(scene, q, qd)
         settled_state = dict(q=q.copy(), qd=qd.copy(), S=S.copy())
         if settle_only:
+            ok = True
             return settled_state
         if settled is None:
             inertia(T.iyy)  # the true inertias for the pulse
@@ -117,8 +119,11 @@ def run(scene, settled=None, settle_only=False, step=None):
         _steps(scene, pb, cid, body, idx, range(n_settle, n_settle + n_pulse + 2), q, qd, arrays, step,
                read_first=False, field=scene.pulse_a)
         timing["pulse_s"], timing["pulse_steps"] = time.perf_counter() - t0, n_pulse + 2
+        ok = True
     finally:
-        scene.close()
+        scene.client = None  # the client is the process's: the scene lets go of it
+        if not ok:  # an error (or an interrupt) mid-run: the next run starts in a new physics server
+            drop()
     scene.settled_state = settled_state
     from .record import finish
 
@@ -137,18 +142,24 @@ def _steps(scene, pb, cid, body, idx, steps, q, qd, arrays, step, read_first, fi
     if step is not None:  # the controllers of a test or the plain numpy twin: the plain schedule
         return _steps_plain(scene, pb, cid, body, idx, steps, q, qd, arrays, step, read_first, field)
     advance = kn.advance
+    tl = tau.tolist
+    n_settle, h = scene.n_settle, (scene.settle_dt if first < scene.n_settle else scene.dt)
+    # the field's x component by step as Python floats (the same doubles the engine got from numpy before)
+    gx = None if field is None else (-field[:len(steps)]).tolist()
+    skip = not read_first
     for i in steps:
-        if read_first or i != first:
+        if skip:  # the first step uses the state just read
+            skip = False
+        else:
             js = get(body, idx, cid)
             q[:] = [x[0] for x in js]
             qd[:] = [x[1] for x in js]
         code = advance(i, q, qd, F, I, S, W, tau, REC)
         if code:
-            k = i - scene.n_settle
-            raise _error(scene, code, k, scene.dt if k >= 0 else scene.settle_dt, S, I)
-        setm(body, idx, TORQUE, forces=tau.tolist(), physicsClientId=cid)
-        if field is not None:
-            setg(-field[i - first], 0.0, g, cid)
+            raise _error(scene, code, i - n_settle, h, S, I)
+        setm(body, idx, TORQUE, forces=tl(), physicsClientId=cid)
+        if gx is not None:
+            setg(gx[i - first], 0.0, g, cid)
         stepsim(cid)
 
 
