@@ -1,7 +1,7 @@
 """A chunk job's per-cell cost outside the simulation (issue 36): for N cells of the matrix's 16 group choices
 with a value override each (as the trends and sensitivity sweeps make them), the seconds a cell of each step a
-chunk runs before and after the simulation: its config (`Composer`: the overrides' split, the base's copy, the
-value overrides), `validate`, `sim_config`, `write_yaml`, and the cell's Hydra record.
+chunk runs before and after the simulation: its config (`Composer`: the overrides' split, the base's composition
+(at its first cell) and copy, the value overrides), `validate`, `sim_config`, `write_yaml`, and the cell's Hydra record.
 
     python -m benchmarks.chunk_cell [--cells 128] [--repeat 3]
 
@@ -11,6 +11,7 @@ outputs/benchmarks/chunk_cell.json. No simulation runs.
 from __future__ import annotations
 
 import argparse
+import copy
 import itertools
 import tempfile
 import time
@@ -41,16 +42,27 @@ def steps(todo: list[list[str]], out: Path) -> dict:
     from pipeline.runs.writers import write_yaml
 
     chunk._BASES.clear()
+    getattr(chunk, "_parsed", None) and chunk._parsed.cache_clear()
     composer = chunk.Composer("config", [], GlobalHydra.instance().config_loader())
-    t = dict.fromkeys(("split", "base", "copy", "apply", "validate", "sim_config", "write_yaml", "record"), 0.0)
+    t = dict.fromkeys(("split", "compose", "copy", "apply", "validate", "sim_config", "write_yaml", "record"), 0.0)
+    pickled = None
     for i, ovs in enumerate(todo):
-        marks = [time.perf_counter()]
+        t0 = time.perf_counter()
         head, values = composer.split(ovs)
-        marks.append(time.perf_counter())
-        base = composer.base(head)
-        marks.append(time.perf_counter())
-        cfg = composer.copy(base) if hasattr(composer, "copy") else chunk.copy.deepcopy(base)
-        marks.append(time.perf_counter())
+        t1 = time.perf_counter()
+        new = len(chunk._BASES)
+        base = composer.base(head)  # composed at its group choices' first cell (then: a copy, if kept pickled)
+        t2 = time.perf_counter()
+        pickled = isinstance(next(iter(chunk._BASES.values())), bytes) if pickled is None else pickled
+        cfg = base if pickled else copy.deepcopy(base)  # the copy of the code before the kept pickle
+        t3 = time.perf_counter()
+        t["split"] += t1 - t0
+        if len(chunk._BASES) > new:
+            t["compose"] += t2 - t1
+            t["copy"] += t3 - t2
+        else:
+            t["copy"] += t3 - t1
+        marks = [time.perf_counter()]
         ConfigLoaderImpl._apply_overrides_to_config(values, cfg)
         marks.append(time.perf_counter())
         validate(cfg)
@@ -61,7 +73,7 @@ def steps(todo: list[list[str]], out: Path) -> dict:
         marks.append(time.perf_counter())
         chunk._record(out / str(i), ovs)
         marks.append(time.perf_counter())
-        for k, a, b in zip(t, marks, marks[1:]):
+        for k, a, b in zip(list(t)[3:], marks, marks[1:]):
             t[k] += b - a
     return t
 
@@ -74,6 +86,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--cells", type=int, default=128)
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--no-keep", action="store_true", help="print only (no outputs/benchmarks/chunk_cell.json)")
     args = ap.parse_args()
     todo = cells(args.cells)
     best: dict = {}
@@ -85,7 +98,8 @@ def main() -> None:
     res = {f"{k} ms/cell": 1e3 * v / args.cells for k, v in best.items()}
     res["total ms/cell"] = sum(res.values())
     show(res)
-    write("chunk_cell", res)
+    if not args.no_keep:
+        write("chunk_cell", res)
 
 
 if __name__ == "__main__":

@@ -50,6 +50,30 @@ def test_a_cells_config_made_in_a_chunk_equals_hydras_composition(cell):
         assert composer(ovs).solver.dt != 1.0
 
 
+def _nodes(node, at=""):
+    """Every node of a config with what OmegaConf keeps of it (its type, metadata, flags, value, parent); not the
+    root's resolver cache (`${now:}`'s time, of the composition the cell's copy is of)."""
+    from omegaconf import Container
+
+    meta = {k: v for k, v in vars(node._metadata).items() if k not in ("flags", "resolver_cache")}
+    yield at, type(node), meta, node._metadata.flags, None if isinstance(node, Container) else node._value()
+    if isinstance(node, Container) and not node._is_none() and not node._is_missing():
+        for k in node.keys() if hasattr(node, "keys") else range(len(node)):
+            child = node._get_node(k)
+            assert child._get_parent() is node, f"{at}.{k}: parent"
+            yield from _nodes(child, f"{at}.{k}")
+
+
+@pytest.mark.parametrize("cell", OVERRIDES[:4], ids=range(4))
+def test_a_cells_config_has_the_nodes_of_hydras_composition(cell):
+    from hydra.core.global_hydra import GlobalHydra
+
+    with initialize_config_dir(config_dir=CONF, version_base="1.3"):
+        composer = Composer("config", [], GlobalHydra.instance().config_loader())
+        composer(FIXED + cell)  # the second comes from the kept composition
+        assert list(_nodes(composer(FIXED + cell))) == list(_nodes(compose("config", overrides=FIXED + cell)))
+
+
 def test_cells_of_one_group_choice_are_composed_once(monkeypatch):
     from hydra.core.global_hydra import GlobalHydra
 
