@@ -28,7 +28,7 @@ from hydra.core.plugins import Plugins
 from hydra.plugins.sweeper import Sweeper
 from omegaconf import open_dict
 
-from hydra_plugins.cells_sweeper.chunk import PLAN, ChunkTask
+from hydra_plugins.cells_sweeper.chunk import PER_JOB, PLAN, ChunkTask
 
 
 @dataclass
@@ -132,5 +132,5 @@ class CellsSweeper(Sweeper):
         self.launcher = Plugins.instance().instantiate_launcher(
             hydra_context=self.hydra_context, task_function=ChunkTask(self.task_function), config=self.config)
         # a chunk's job directory beside its cells' (a name gather and the progress skip)
-        batch = [list(arguments) + ["hydra.sweep.subdir='.chunk${hydra.job.num}'"] for _ in chunks]
+        batch = [list(arguments) + [f"{PER_JOB}='.chunk${{hydra.job.num}}'"] for _ in chunks]
         return self.launcher.launch(batch, initial_job_idx=0)

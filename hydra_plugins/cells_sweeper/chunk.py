@@ -24,14 +24,14 @@ PLAN = ".chunks.json"  # in the sweep directory: every cell's overrides and the 
 _BASES: dict = {}  # the compositions of this process (pickled), by config name and overrides (a worker runs many chunks)
 
 
-# Hydra overrides a chunk job has of its own (the sweeper gives each its `hydra.sweep.subdir`): they set where the
-# job writes, in the hydra node, which a composition here drops; so they do not tell compositions apart, and a
-# worker that runs many chunks of the sweep composes each set of group choices once, not once a chunk.
-PER_JOB = ("hydra.sweep.subdir", "hydra.job.num", "hydra.job.id")
+# The Hydra override a chunk job has of its own (the sweeper gives each its job directory, cells_sweeper.py): it
+# sets where the job writes, in the hydra node, which a composition here drops; so it does not tell compositions
+# apart, and a worker that runs many chunks of the sweep composes each set of group choices once, not once a chunk.
+PER_JOB = "hydra.sweep.subdir"
 
 
 def _sweep_wide(hydra_overrides) -> tuple:
-    return tuple(o for o in hydra_overrides if str(o).partition("=")[0].lstrip("+~") not in PER_JOB)
+    return tuple(o for o in hydra_overrides if str(o).partition("=")[0].lstrip("+~") != PER_JOB)
 
 
 class Composer:
