@@ -16,7 +16,7 @@ from functools import lru_cache
 from typing import Dict, List, Optional
 
 from hydra.core.config_store import ConfigStore
-from omegaconf import MISSING, DictConfig, ListConfig, OmegaConf
+from omegaconf import MISSING, DictConfig, ListConfig
 
 from . import neck, occupant, pulse, seatback
 from .constraints import GroupOption, Interval, OneOf, RisingCurve, WholeNumber, non_negative, positive
@@ -500,23 +500,10 @@ def _solver_and_filters(cfg) -> None:
             raise ConfigError(f"filters.{k} = {n}: needs solver.sample_rate > {4.155 * n:g} Hz (is {s.sample_rate:g})")
 
 
-def _first_broken_rule(cfg) -> str | None:
-    """check_node(Config, cfg) on an OmegaConf config's values as plain containers: the same values (options stay
-    Enum members), read in a third of the time it takes through OmegaConf's nodes. Where they cannot be had so
-    (a missing value, a broken interpolation, a key the config lacks), on the config itself, which meets the
-    fault as before."""
-    if isinstance(cfg, DictConfig):
-        try:
-            return check_node(Config, OmegaConf.to_container(cfg, resolve=True, throw_on_missing=True))
-        except Exception:  # noqa: BLE001  (read again below, through OmegaConf, which raises its own error)
-            pass
-    return check_node(Config, cfg)
-
-
 def validate(cfg) -> None:
     """Raise ConfigError on the first non-physical value of a composed config (OmegaConf or dataclass): each
     key's rule (RULES), then what keys must satisfy together, beside the physics each check guards."""
-    msg = _first_broken_rule(cfg)
+    msg = check_node(Config, cfg)
     if msg:
         raise ConfigError(msg)
     _solver_and_filters(cfg)
