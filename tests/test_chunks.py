@@ -15,7 +15,7 @@ from omegaconf import OmegaConf
 
 from conftest import CONF, ROOT
 from hydra_plugins.cells_sweeper import cells_sweeper as cs
-from hydra_plugins.cells_sweeper.chunk import Composer
+from hydra_plugins.cells_sweeper._chunk import Composer
 from pipeline.runs.sweep import gather, settling_read
 
 FIXED = ["seatback=advanced", "neck=biofidelic", "solver.duration=0.02"]
@@ -77,7 +77,7 @@ def test_a_cells_config_has_the_nodes_of_hydras_composition(cell):
 def test_cells_of_one_group_choice_are_composed_once(monkeypatch):
     from hydra.core.global_hydra import GlobalHydra
 
-    from hydra_plugins.cells_sweeper import chunk
+    from hydra_plugins.cells_sweeper import _chunk as chunk
 
     monkeypatch.setattr(chunk, "_BASES", {})
     with initialize_config_dir(config_dir=CONF, version_base="1.3"):
@@ -93,6 +93,23 @@ def test_cells_of_one_group_choice_are_composed_once(monkeypatch):
         assert len(chunk._BASES) == 2  # its own directory is the hydra node's, not the cell's config
         Composer("config", ["hydra.job.chdir=true"], GlobalHydra.instance().config_loader())(FIXED + ["d_x=far"])
         assert len(chunk._BASES) == 3  # a sweep-wide hydra override does tell compositions apart
+
+
+def test_a_worker_keeps_its_compositions_across_hydra_plugin_scans(monkeypatch):
+    """Hydra's plugin scan executes the modules under hydra_plugins again (a joblib worker scans at every job); the
+    chunk module is not among them, so a worker keeps its compositions and the chunk's classes for the sweep, and
+    the launcher ships a chunk's task by reference (a copy by value would carry an empty copy of them)."""
+    import cloudpickle
+    from hydra.core.plugins import Plugins
+
+    import hydra_plugins
+    from hydra_plugins.cells_sweeper import _chunk as chunk
+
+    monkeypatch.setitem(chunk._BASES, "probe", b"")
+    cls = chunk.ChunkTask
+    Plugins._scan_all_plugins([hydra_plugins])
+    assert "probe" in chunk._BASES and chunk.ChunkTask is cls
+    assert type(cloudpickle.loads(cloudpickle.dumps(chunk.ChunkTask(len)))) is cls
 
 
 def test_chunks_hold_every_cell_once_and_keep_a_settled_state_together():

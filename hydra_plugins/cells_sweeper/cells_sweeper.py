@@ -28,7 +28,7 @@ from hydra.core.plugins import Plugins
 from hydra.plugins.sweeper import Sweeper
 from omegaconf import open_dict
 
-from hydra_plugins.cells_sweeper.chunk import PER_JOB, PLAN, ChunkTask
+from hydra_plugins.cells_sweeper._chunk import PER_JOB, PLAN, ChunkTask
 
 
 @dataclass

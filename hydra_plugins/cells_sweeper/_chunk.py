@@ -9,6 +9,11 @@ overrides) and calls the app's task there. A cell that raises (or exits) fails a
 directory says why and by which overrides, and the chunk goes on. The cell's `.hydra/overrides.yaml`, which the
 reader of the sweep (pipeline.runs.sweep.gather) keys a result by, goes in last: a chunk whose process dies
 leaves its unrun cells (and the one it was running) without one, so they count as missing, not failed.
+
+The module's name starts with "_" so that Hydra's plugin scan leaves it alone: the scan executes every other module
+under hydra_plugins again each time it runs (in a joblib worker, at every job), which emptied this module's
+compositions at every chunk and made its classes new ones, so that the launcher shipped the chunk's code by value
+(cloudpickle) with an empty copy of them. Here a worker keeps its compositions for the whole sweep.
 """
 from __future__ import annotations
 
