@@ -12,22 +12,16 @@ import sys
 import time
 from pathlib import Path
 
+from _common import warm_cell  # noqa: E402  (benchmarks/, the script's own folder)
+
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from hydra import compose, initialize_config_dir  # noqa: E402
-
-import models.schema  # noqa: E402,F401
 from models.scene import Scene  # noqa: E402
 
 
 def main(argv):
-    repeat = 10
-    if argv[:1] == ["--repeat"]:
-        repeat, argv = int(argv[1]), argv[2:]
-    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
-        cfg = compose("config", overrides=argv)
-    Scene(cfg).run()  # warm-up
+    repeat, cfg = warm_cell(argv, 10)
     rows = []
     for _ in range(repeat):
         t0 = time.perf_counter()

@@ -17,14 +17,11 @@ import sys
 import time
 from pathlib import Path
 
-from _common import show, write  # noqa: E402  (benchmarks/, the script's own folder)
+from _common import show, warm_cell, write  # noqa: E402  (benchmarks/, the script's own folder)
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from hydra import compose, initialize_config_dir  # noqa: E402
-
-import models.schema  # noqa: E402,F401
 from models.engine import pb  # noqa: E402
 from models.scene import Scene  # noqa: E402
 from models.schema import validate  # noqa: E402
@@ -48,13 +45,7 @@ def bare(scene, steps: int) -> float:
 
 
 def main(argv):
-    repeat = 7
-    if argv[:1] == ["--repeat"]:
-        repeat, argv = int(argv[1]), argv[2:]
-    with initialize_config_dir(config_dir=str(ROOT / "conf"), version_base="1.3"):
-        cfg = compose("config", overrides=argv)
-    validate(cfg)
-    Scene(cfg).run()  # warm-up: the kernel loaded from numba's cache (or compiled once)
+    repeat, cfg = warm_cell(argv, 7)
     rows = []
     for _ in range(repeat):
         t0 = time.perf_counter()
