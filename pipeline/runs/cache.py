@@ -117,15 +117,23 @@ SETTLE_FREE = {"design": ("d_x",), "pulse": None, "solver": ("duration", "sample
 SETTLE_ELASTIC = {"design": ("k_joint",)}
 
 
+def settle_shared(elastic: bool = False) -> dict:
+    """The keys a settled state is shared over, top key -> its keys (None: all of them): SETTLE_FREE, and with
+    `elastic` SETTLE_ELASTIC too (the settling key drops them; the sweep groups the cells that differ only there)."""
+    shared = dict(SETTLE_FREE)
+    for k, v in (SETTLE_ELASTIC.items() if elastic else ()):
+        shared[k] = None if k in shared and shared[k] is None else (*(shared.get(k) or ()), *v)
+    return shared
+
+
 def settle_key(sim: dict, elastic: bool = False) -> dict:
     """The settling's cache key: `sim` without the keys the settling does not read (SETTLE_FREE); with `elastic`,
     also without those it reads only where the recliner yields (SETTLE_ELASTIC)."""
-    key = {}
+    shared, key = settle_shared(elastic), {}
     for k, v in sim.items():
-        if k in SETTLE_FREE and SETTLE_FREE[k] is None:
+        if k in shared and shared[k] is None:
             continue
-        drop = (*(SETTLE_FREE.get(k) or ()), *((SETTLE_ELASTIC.get(k) or ()) if elastic else ()))
-        key[k] = {kk: vv for kk, vv in v.items() if kk not in drop}
+        key[k] = {kk: vv for kk, vv in v.items() if kk not in (shared.get(k) or ())}
     return key
 
 

@@ -100,11 +100,9 @@ def settling_read(overrides) -> list[str]:
     """The overrides of a cell that its settling reads: without those of keys the settled state is shared over
     (pipeline.runs.cache.SETTLE_FREE, and SETTLE_ELASTIC, shared while the recliner stays elastic; a config
     group's choice counts by the keys it sets). Cells with the same list can share a settled state."""
-    from pipeline.runs.cache import SETTLE_ELASTIC, SETTLE_FREE
+    from pipeline.runs.cache import settle_shared
 
-    shared = {k: (None if v is None else (*v, *SETTLE_ELASTIC.get(k, ()))) for k, v in SETTLE_FREE.items()}
-    shared.update({k: v for k, v in SETTLE_ELASTIC.items() if k not in shared})
-
+    shared = settle_shared(elastic=True)
     kept = []
     for o in overrides:
         key = str(o).partition("=")[0].lstrip("+~")
