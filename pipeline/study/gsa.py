@@ -425,6 +425,16 @@ def optimum(surface: Surface, d: int, objective: str, lims: list[Limit], groups,
         m = margins(pred, lims)
         return f, m
 
+    seen: dict = {}
+
+    def at(zz):
+        """evaluate at one point, once: SLSQP asks the objective and every constraint (and their finite
+        differences) at the same points, and each ask would predict every surface again."""
+        key = np.asarray(zz, float).tobytes()
+        if key not in seen:
+            seen[key] = evaluate(zz)
+        return seen[key]
+
     z = qmc.Sobol(len(free), scramble=True, seed=seed).random(candidates) if free else np.zeros((1, 0))
     f, m = evaluate(z)
     ok = feasible(m, groups)
@@ -438,14 +448,14 @@ def optimum(surface: Surface, d: int, objective: str, lims: list[Limit], groups,
     for k in order:
         x0 = z[k]
         if ok.any():
-            cons = [{"type": "ineq", "fun": lambda zz, c=c: float(evaluate(zz)[1][c].iloc[0])}
+            cons = [{"type": "ineq", "fun": lambda zz, c=c: float(at(zz)[1][c].iloc[0])}
                     for c in m.columns if c not in {n for g in groups for n in g}]
             for g in groups:
-                cons.append({"type": "ineq", "fun": lambda zz, g=g: float(evaluate(zz)[1][g].max(axis=1).iloc[0])})
-            fun = (lambda zz: float(evaluate(zz)[0][0]) / spread)
+                cons.append({"type": "ineq", "fun": lambda zz, g=g: float(at(zz)[1][g].max(axis=1).iloc[0])})
+            fun = (lambda zz: float(at(zz)[0][0]) / spread)
         else:
             cons = []
-            fun = (lambda zz: float(violation(evaluate(zz)[1], groups)[0]))
+            fun = (lambda zz: float(violation(at(zz)[1], groups)[0]))
         if free:
             r = minimize(fun, x0, method="SLSQP", bounds=[(0.0, 1.0)] * len(free), constraints=cons,
                          options={"maxiter": 200, "ftol": 1e-9})
