@@ -335,20 +335,24 @@ def run(cfg, evaluator, space: Space, outputs: list[str], rating: dict | None) -
                            derived=gsa_compare.derived(means))
         best["held"] = {space.names[i]: float(space.values(np.full(space.d, u))[i]) for i, u in held.items()}
         v = gsa.round6(space.values(best["unit"]))
-        yv, fl = evaluator.evaluate(v[None, :])
-        best.update(values=v, simulated=yv.iloc[0].to_dict() if len(yv) else {}, failed=fl, objective_name=obj)
-        if rating is not None and len(yv):
-            best["simulated_feasible"] = bool(gsa.feasible(gsa.margins(yv, lims), groups)[0])
-            best["simulated_points"] = float(gsa.points_fast(yv, rating)[0])
-            if obj == gsa_compare.INDICATORS:
-                best["simulated"][obj] = float(gsa.indicator_sum(yv, means)[0])
-                best["error_indicators"] = surface.derived_cv(ind, lambda df: gsa.indicator_sum(df, means))
+        best["values"], best["objective_name"] = v, obj
         res["optimum"] = best
-        if rating is not None and len(yv):  # the optimum's breakdown (breakdown.csv), and the compared ones
-            res["compare"] = gsa_compare.compare(res, cfg, space, evaluator, rating, means, held)
+        # the optimum's run and the compared ones (with a rating): one sweep
+        planned = gsa_compare.plan(res, cfg, space, rating, means, held) if rating is not None else None
+        yv, fl = evaluator.evaluate(np.array([r[2] for r in planned["runs"]]) if planned else v[None, :])
+        best.update(simulated=yv.iloc[0].to_dict() if len(yv) else {}, failed=fl)
+        if rating is not None and len(yv):
+            best["simulated_feasible"] = bool(gsa.feasible(gsa.margins(yv.iloc[:1], lims), groups)[0])
+            best["simulated_points"] = float(gsa.points_fast(yv.iloc[:1], rating)[0])
+            if obj == gsa_compare.INDICATORS:
+                best["simulated"][obj] = float(gsa.indicator_sum(yv.iloc[:1], means)[0])
+                best["error_indicators"] = surface.derived_cv(ind, lambda df: gsa.indicator_sum(df, means))
+            # the optimum's breakdown (breakdown.csv), and the compared ones
+            sims = [best["simulated"]] + [yv.iloc[k].to_dict() for k in range(1, len(yv))]
+            res["compare"] = gsa_compare.compare(res, cfg, space, rating, means, planned, sims, fl)
             res["compare_summary"] = gsa_compare.summary(res["compare"], means)
         # the optimum's and the comparison's runs that failed are listed with the sample's (failed.csv)
-        res["failed"] = list(failed) + list(fl) + list((res.get("compare") or {}).get("failed") or [])
+        res["failed"] = list(failed) + list(fl)
     return res
 
 

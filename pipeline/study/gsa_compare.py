@@ -49,10 +49,11 @@ def objective_value(name: str, values: pd.DataFrame, rating, means: dict) -> np.
     return values[name].to_numpy(float)
 
 
-def compare(res: dict, cfg, space, evaluator, rating, means: dict, held: dict) -> dict:
-    """The compared optima and swaps beside the stage's optimum (res["optimum"]), each checked by a sled run (one
-    sweep for all): {"points": one row per run (name, objective, parameter values, the rating's points and the
-    indicators' sum, predicted and run), "breakdown": one row per run and criterion}."""
+def plan(res: dict, cfg, space, rating, means: dict, held: dict) -> dict:
+    """The runs beside the stage's optimum (res["optimum"], its values and prediction): the other objectives'
+    optima, the swaps and the across runs, each with its prediction; {"runs": [(name, objective, values,
+    predicted)], the optimum first, "compared": how many of them the breakdown rates (the across runs follow)}.
+    The stage runs the optimum and these in one sweep (`compare` reads them)."""
     main = res["optimum"]
     lims, groups, surface = res["limits"], res["groups"], res["surface"]
     first = str(cfg.objective)
@@ -76,12 +77,18 @@ def compare(res: dict, cfg, space, evaluator, rating, means: dict, held: dict) -
         i = space.names.index(p)
         swapped(f"swap:end:{p}", i, far_end(space, i, runs[0][2][i]))
     n_cmp = len(runs)
-    across = _across(cfg, space, runs[0][2], swap)
-    for name, w in across:
+    for name, w in _across(cfg, space, runs[0][2], swap):
         runs.append((name, first, w, surface.predict(space.unit(w)[None, :]).iloc[0].to_dict()))
-    new = np.array([r[2] for r in runs[1:]])
-    yv, failed = evaluator.evaluate(new) if len(new) else (pd.DataFrame(), [])
-    sims = [main["simulated"]] + [yv.iloc[k].to_dict() for k in range(len(yv))]
+    return {"runs": runs, "compared": n_cmp}
+
+
+def compare(res: dict, cfg, space, rating, means: dict, planned: dict, sims: list, failed: list) -> dict:
+    """The compared optima and swaps beside the stage's optimum, each checked by its sled run (`planned`'s runs
+    and their simulated outputs `sims`, in its order; `failed`: the runs that failed): {"points": one row per run
+    (name, objective, parameter values, the rating's points and the indicators' sum, predicted and run),
+    "breakdown": one row per run and criterion, "across": the across runs' rows}."""
+    lims, groups = res["limits"], res["groups"]
+    runs, n_cmp = planned["runs"], planned["compared"]
     across_rows = [{"run": name, **dict(zip(space.names, map(float, w))), **sim}
                    for (name, _, w, _), sim in zip(runs[n_cmp:], sims[n_cmp:])]
     runs, sims = runs[:n_cmp], sims[:n_cmp]
