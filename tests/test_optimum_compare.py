@@ -272,3 +272,55 @@ def test_the_advice_reads_the_stage_s_details_once_and_says_the_comparison_s_sen
     assert reads == ["details.json"]
     assert said == optimum_compare.sentence(ctx, optimum_compare.facts(ctx), short=True)
     assert "upper neck Fx+" in " ".join(said)
+
+
+def test_the_optimum_and_its_compared_runs_are_one_sweep_each_rated_from_its_own_run():
+    """sensitivity.run with optimise=true and the rating, on an evaluator that records its sweeps: the sample is
+    one sweep, the optimum with every compared run (the other objective's optimum, the swaps, the across runs) one
+    more; the optimum's outputs and every compared run's rating points and indicators' sum are those of its own
+    run (the evaluator's outputs at its values)."""
+    from conftest import ROOT
+    from omegaconf import OmegaConf
+
+    from pipeline import sensitivity
+    from pipeline.study.space import Space
+
+    cfg = OmegaConf.load(ROOT / "conf" / "sensitivity.yaml")
+    cfg.pop("defaults")
+    cfg.parameters = {"headrest_distance": {"bounds": [0.005, 0.12]}, "upper_frame": {"bounds": [5000.0, 50000.0]}}
+    cfg.optimise, cfg.method.bootstrap, cfg.surface.kind = True, 50, "poly"
+    space = Space(OmegaConf.to_container(cfg.parameters))
+    base = {**RUN, "head_angle": 40.0, "my_inf": 50.0, "fx_inf": 400.0, "my_sup": 27.0, "fx_sup": 380.0,
+            "headrest_contact_end": 0.15}
+    rating = sensitivity._rating(cfg)
+    keys = list(dict.fromkeys(list(cfg.outputs) + [c["key"] for c in rating["criteria"].values()]))
+
+    def outputs_at(x):  # every output a smooth positive multiple of its base value, different for each output
+        u = space.unit(np.atleast_2d(np.asarray(x, float)))
+        return pd.DataFrame({k: base[k] * (0.6 + (0.2 + 0.05 * j) * u[:, 0] + (0.5 - 0.04 * j) * u[:, 1] ** 2)
+                             for j, k in enumerate(keys)})
+
+    class Recording:
+        sweeps: list = []
+
+        def evaluate(self, x):
+            self.sweeps.append(len(x))
+            return outputs_at(x), []
+
+    ev = Recording()
+    res = sensitivity.run(cfg, ev, space, list(cfg.outputs), rating)
+    pts, across = res["compare"]["points"], res["compare"]["across"]
+    assert list(pts["run"]) == ["optimum", "optimum:indicators", "swap:indicators:upper_frame",
+                                "swap:end:upper_frame"]
+    assert len(across) == 2 * len(cfg.compare.across["values"])
+    assert ev.sweeps == [len(res["x"]), len(pts) + len(across)]  # the sample, then the optimum and the compared
+    opt = outputs_at(res["optimum"]["values"]).iloc[0]
+    assert all(res["optimum"]["simulated"][k] == pytest.approx(opt[k], rel=1e-12) for k in keys)
+    means = res["compare_summary"]["indicator_means"]
+    for r in pts.itertuples():
+        own = outputs_at([getattr(r, n) for n in space.names])
+        assert r.rating_points == pytest.approx(float(gsa.points_fast(own, rating)[0]), rel=1e-9)
+        assert r.indicators == pytest.approx(float(gsa.indicator_sum(own, means)[0]), rel=1e-5)
+    for row in across:
+        own = outputs_at([row[n] for n in space.names]).iloc[0]
+        assert row["my_inf"] == pytest.approx(own["my_inf"], rel=1e-12)
