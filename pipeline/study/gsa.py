@@ -390,6 +390,18 @@ def points_fast(values: pd.DataFrame, rating: dict) -> np.ndarray:
 
 
 # ----------------------------------------------------------------------------- optimum
+def _slsqp_problem(at, columns, groups, spread: float, region: bool):
+    """SLSQP's (objective, constraints) on `at(z) -> (objective values, margins)`: with candidates in the region
+    meeting the limits (`region`), the objective over its spread across the candidates, subject to each ungrouped
+    limit's margin and each capping group's largest margin >= 0; else the limits' violation, unconstrained."""
+    if not region:
+        return (lambda zz: float(violation(at(zz)[1], groups)[0])), []
+    grouped = {n for g in groups for n in g}
+    cons = [{"type": "ineq", "fun": lambda zz, c=c: float(at(zz)[1][c].iloc[0])} for c in columns if c not in grouped]
+    cons += [{"type": "ineq", "fun": lambda zz, g=g: float(at(zz)[1][g].max(axis=1).iloc[0])} for g in groups]
+    return (lambda zz: float(at(zz)[0][0]) / spread), cons
+
+
 def optimum(surface: Surface, d: int, objective: str, lims: list[Limit], groups, rating: dict | None = None,
             candidates: int = 4096, starts: int = 5, seed: int = 0, fixed: dict | None = None,
             derived: dict | None = None) -> dict:
@@ -443,19 +455,10 @@ def optimum(surface: Surface, d: int, objective: str, lims: list[Limit], groups,
         order = np.argsort(np.where(ok, f, np.inf))[: min(starts, int(ok.sum()))]
     else:
         order = np.argsort(viol)[:starts]
-    spread = max(float(np.ptp(f)), 1e-9)
+    fun, cons = _slsqp_problem(at, m.columns, groups, max(float(np.ptp(f)), 1e-9), bool(ok.any()))
     best = None
     for k in order:
         x0 = z[k]
-        if ok.any():
-            cons = [{"type": "ineq", "fun": lambda zz, c=c: float(at(zz)[1][c].iloc[0])}
-                    for c in m.columns if c not in {n for g in groups for n in g}]
-            for g in groups:
-                cons.append({"type": "ineq", "fun": lambda zz, g=g: float(at(zz)[1][g].max(axis=1).iloc[0])})
-            fun = (lambda zz: float(at(zz)[0][0]) / spread)
-        else:
-            cons = []
-            fun = (lambda zz: float(violation(at(zz)[1], groups)[0]))
         if free:
             r = minimize(fun, x0, method="SLSQP", bounds=[(0.0, 1.0)] * len(free), constraints=cons,
                          options={"maxiter": 200, "ftol": 1e-9})
